@@ -22,16 +22,23 @@
 //!   (Hertz at the wheels, `Kc` of the axle boxes and centre plates).
 //! - Centre plate - centre bowl: bowl 300 mm across, 30 mm deep, its face
 //!   0.806 m above the rail top (SPEC section 7, GOST 9246-2013); four face
-//!   points at radius 0.1 m (yaw friction, rocking) and four rim points at
-//!   radius 0.15 m, half the depth up, against four wall planes with 1 mm
+//!   points at radius 0.14 m, 10 mm in from the plate's edge as in the
+//!   models Iwnicki et al. (VSD 53(7), 2015) describe (yaw friction,
+//!   rocking), and four rim points at radius 0.15 m, half the depth up,
+//!   against four wall planes with 1 mm
 //!   radial clearance (chosen: no source found for the bowl's clearance).
 //! - Side bearings at y = +-0.762 m (SPEC section 7), level with the plate
 //!   face, 4 mm clearance (SPEC section 3).
-//! - Axle box - side frame: one point per axle box, the box top 0.1 m above
-//!   the axle (chosen), against the pedestal roof with Table 2.3's axle-box
-//!   law (vertical load, stick-slip along x and y). The pedestal jaws (the
-//!   longitudinal and lateral stops) are not modelled: large lateral forces
-//!   could slide a wheelset out from under its side frames.
+//! - Axle box - side frame (`axle_box_in_pedestal`): the box's crown on the
+//!   pedestal roof through two points on its fore and aft edges, 0.1 m from
+//!   the axle and 0.1 m above it, so the roof's friction resists the box
+//!   turning as well as sliding; the pedestal jaws fore and aft of the box
+//!   (two points across each face, 0.1 m either side of the box centre,
+//!   0.13 m from the axle) and the lateral stops beside it (0.12 m out), all
+//!   with Table 2.3's axle-box law, after 2 mm (jaws) and 5 mm (stops) of
+//!   clearance. The contact layout follows the models Iwnicki et al. (VSD
+//!   53(7), 2015) describe; the sizes and clearances are chosen (no
+//!   published 18-100 figure found) and are run-time parameters.
 //! - Settling: the nests get viscous damping (`settling_damping`, about
 //!   critical for the bogie's bounce) for the settling run only, 1 s at rest
 //!   (tests, 1 m/s) or 0.2 s before a hunting run.
@@ -67,6 +74,8 @@ pub mod mass {
 /// Normal stiffness of the axle box and centre plate contacts (SPEC Table 2.3) [N/m].
 const AXLE_BOX_KC: f64 = 100e6;
 const CENTRE_PLATE_KC: f64 = 135e6;
+/// Contact points on one axle box roof.
+const AXLE_BOX_ROOF_POINTS: f64 = 2.0;
 /// Contact points on one centre plate face.
 const CENTRE_PLATE_FACE_POINTS: f64 = 4.0;
 
@@ -157,6 +166,16 @@ macro_rules! freight_wagon {
                 wedge_preload: $wedge_preload,
                 /// Static force of each bolster nest (2930 kN/m x the static deflection).
                 nest_preload: $nest_preload,
+                /// Breakaway friction coefficient of the axle box crowns on the
+                /// pedestal roofs (Table 2.3: 0.36; sliding 0.30 / 0.36 of it).
+                axle_box_friction: 0.36,
+                /// Breakaway friction coefficient of the centre plate on its bowl
+                /// (Table 2.3: 0.20; sliding 0.17 / 0.20 of it).
+                centre_plate_friction: 0.20,
+                /// Gap between an axle box and each pedestal jaw (fore and aft).
+                pedestal_clearance_x: 2 mm,
+                /// Gap between an axle box and each lateral stop (inner and outer).
+                pedestal_clearance_y: 5 mm,
                 /// Viscous damping of the nests along x, y, z, only to settle to
                 /// equilibrium (`Wagon::settle`); zero in every run (SPEC section 2).
                 settling_damping: 0 N s/m,
@@ -172,23 +191,23 @@ macro_rules! freight_wagon {
                 mass: car_body_mass,
                 inertia: $car_body_inertia,
                 at: (0, 0, $car_body_height),
-                // Centre plates: four points on the face (radius 0.1 m) 0.806 m
+                // Centre plates: four points on the face (radius 0.14 m, near its edge) 0.806 m
                 // above the rail top, four on the rim (radius 0.15 m) at half the
                 // bowl's 30 mm depth; side bearing pads at y = +-0.762 m.
-                marker face_1_front at (4.325 m + 0.1 m, 0, 0.806 m - $car_body_height);
-                marker face_2_front at (4.325 m - 0.1 m, 0, 0.806 m - $car_body_height);
-                marker face_3_front at (4.325 m, 0.1 m, 0.806 m - $car_body_height);
-                marker face_4_front at (4.325 m, -0.1 m, 0.806 m - $car_body_height);
+                marker face_1_front at (4.325 m + 0.14 m, 0, 0.806 m - $car_body_height);
+                marker face_2_front at (4.325 m - 0.14 m, 0, 0.806 m - $car_body_height);
+                marker face_3_front at (4.325 m, 0.14 m, 0.806 m - $car_body_height);
+                marker face_4_front at (4.325 m, -0.14 m, 0.806 m - $car_body_height);
                 marker rim_1_front at (4.325 m + 0.15 m, 0, 0.821 m - $car_body_height);
                 marker rim_2_front at (4.325 m - 0.15 m, 0, 0.821 m - $car_body_height);
                 marker rim_3_front at (4.325 m, 0.15 m, 0.821 m - $car_body_height);
                 marker rim_4_front at (4.325 m, -0.15 m, 0.821 m - $car_body_height);
                 marker pad_left_front at (4.325 m, 0.762 m, 0.806 m - $car_body_height);
                 marker pad_right_front at (4.325 m, -0.762 m, 0.806 m - $car_body_height);
-                marker face_1_rear at (-4.325 m + 0.1 m, 0, 0.806 m - $car_body_height);
-                marker face_2_rear at (-4.325 m - 0.1 m, 0, 0.806 m - $car_body_height);
-                marker face_3_rear at (-4.325 m, 0.1 m, 0.806 m - $car_body_height);
-                marker face_4_rear at (-4.325 m, -0.1 m, 0.806 m - $car_body_height);
+                marker face_1_rear at (-4.325 m + 0.14 m, 0, 0.806 m - $car_body_height);
+                marker face_2_rear at (-4.325 m - 0.14 m, 0, 0.806 m - $car_body_height);
+                marker face_3_rear at (-4.325 m, 0.14 m, 0.806 m - $car_body_height);
+                marker face_4_rear at (-4.325 m, -0.14 m, 0.806 m - $car_body_height);
                 marker rim_1_rear at (-4.325 m + 0.15 m, 0, 0.821 m - $car_body_height);
                 marker rim_2_rear at (-4.325 m - 0.15 m, 0, 0.821 m - $car_body_height);
                 marker rim_3_rear at (-4.325 m, 0.15 m, 0.821 m - $car_body_height);
@@ -238,6 +257,31 @@ macro_rules! freight_wagon {
                     preset: wedge_bolster, clearance: 1 mm,
                 }
             }
+            // One axle box in its side-frame pedestal (Iwnicki, Stichel, Orlova,
+            // Hecht, VSD 53(7) 2015, section "Models of the axle to side frame
+            // interaction": contact points on the crown's edges with dry friction,
+            // the jaws as further contacts after the pedestal's clearances). The
+            // points are on the wheelset's unspun markers and the planes on the
+            // side frame: the compiler takes a contact's slip from the plane
+            // body's material velocity, which on a wheelset would include the spin.
+            template axle_box_in_pedestal(s: side, e: end) {
+                contact roof: point_plane(wheelset[e].[axle_box[s]_crown_fore, axle_box[s]_crown_aft] -> side_frame[s].roof[e]) {
+                    preset: axle_box_side_frame,
+                    mu0: axle_box_friction, mu_inf: axle_box_friction * (0.30 / 0.36),
+                }
+                contact jaw_fore: point_plane(wheelset[e].[axle_box[s]_fore_inner, axle_box[s]_fore_outer] -> side_frame[s].jaw_fore[e]) {
+                    preset: axle_box_side_frame, clearance: pedestal_clearance_x,
+                }
+                contact jaw_aft: point_plane(wheelset[e].[axle_box[s]_aft_inner, axle_box[s]_aft_outer] -> side_frame[s].jaw_aft[e]) {
+                    preset: axle_box_side_frame, clearance: pedestal_clearance_x,
+                }
+                contact stop_outer: point_plane(wheelset[e].axle_box[s]_outer -> side_frame[s].stop_outer[e]) {
+                    preset: axle_box_side_frame, clearance: pedestal_clearance_y,
+                }
+                contact stop_inner: point_plane(wheelset[e].axle_box[s]_inner -> side_frame[s].stop_inner[e]) {
+                    preset: axle_box_side_frame, clearance: pedestal_clearance_y,
+                }
+            }
             template bogie(b: end, wedge_angle: angle) {
                 body wheelset_front {
                     mass: 1500 kg,
@@ -245,8 +289,26 @@ macro_rules! freight_wagon {
                     at: (b * 4.325 m + 0.925 m, 0, 0.475 m),
                     joint: free(z, x, y) spin speed / 0.475 m,
                     marker axle at (0, 0, 0) unspun;
-                    marker box_left at (0, 0.978 m, 0.1 m) unspun;
-                    marker box_right at (0, -0.978 m, 0.1 m) unspun;
+                    // Axle box (left): crown edges (roof contact), the corners of
+                    // its fore and aft faces (pedestal jaws), its outer and inner faces.
+                    marker axle_box_left_crown_fore at (0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_outer at (-0.13 m, 0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_left_outer at (0, 0.978 m + 0.12 m, 0) unspun;
+                    marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
+                    // Axle box (right): crown edges (roof contact), the corners of
+                    // its fore and aft faces (pedestal jaws), its outer and inner faces.
+                    marker axle_box_right_crown_fore at (0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_outer at (-0.13 m, -0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_right_outer at (0, -0.978 m - 0.12 m, 0) unspun;
+                    marker axle_box_right_inner at (0, -0.978 m + 0.12 m, 0) unspun;
                 }
                 body wheelset_rear {
                     mass: 1500 kg,
@@ -254,8 +316,26 @@ macro_rules! freight_wagon {
                     at: (b * 4.325 m - 0.925 m, 0, 0.475 m),
                     joint: free(z, x, y) spin speed / 0.475 m,
                     marker axle at (0, 0, 0) unspun;
-                    marker box_left at (0, 0.978 m, 0.1 m) unspun;
-                    marker box_right at (0, -0.978 m, 0.1 m) unspun;
+                    // Axle box (left): crown edges (roof contact), the corners of
+                    // its fore and aft faces (pedestal jaws), its outer and inner faces.
+                    marker axle_box_left_crown_fore at (0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_outer at (-0.13 m, 0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_left_outer at (0, 0.978 m + 0.12 m, 0) unspun;
+                    marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
+                    // Axle box (right): crown edges (roof contact), the corners of
+                    // its fore and aft faces (pedestal jaws), its outer and inner faces.
+                    marker axle_box_right_crown_fore at (0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_outer at (-0.13 m, -0.978 m - 0.1 m, 0) unspun;
+                    marker axle_box_right_outer at (0, -0.978 m - 0.12 m, 0) unspun;
+                    marker axle_box_right_inner at (0, -0.978 m + 0.12 m, 0) unspun;
                 }
                 element rails_front: wheel_rail(ground.rail_front[b] -> wheelset_front.axle) {
                     params: (speed, irregularity_amplitude, irregularity_wavelength, irregularity_start,
@@ -277,6 +357,16 @@ macro_rules! freight_wagon {
                     // Pedestal roofs over the axle boxes, normal down.
                     marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
                     marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    // Pedestal jaws fore and aft of each box and the lateral stops
+                    // beside it, at the axle's height, normals toward the box.
+                    marker jaw_fore_front at (0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_front at (0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_front at (0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker stop_inner_front at (0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker jaw_fore_rear at (-0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_rear at (-0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_rear at (-0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker stop_inner_rear at (-0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
                 }
                 body side_frame_right {
                     mass: 526.3 kg,
@@ -290,24 +380,21 @@ macro_rules! freight_wagon {
                     // Pedestal roofs over the axle boxes, normal down.
                     marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
                     marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    // Pedestal jaws fore and aft of each box and the lateral stops
+                    // beside it, at the axle's height, normals toward the box.
+                    marker jaw_fore_front at (0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_front at (0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_front at (0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker stop_inner_front at (0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker jaw_fore_rear at (-0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_rear at (-0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_rear at (-0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker stop_inner_rear at (-0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
                 }
-                // Axle box tops (0.1 m above the axle) against the side-frame
-                // pedestal roofs. The points are on the wheelset's unspun markers and
-                // the planes on the side frames: the compiler takes a contact's slip
-                // from the plane body's material velocity, which on a wheelset would
-                // include the spin.
-                contact box_left_front: point_plane(wheelset_front.box_left -> side_frame_left.roof_front) {
-                    preset: axle_box_side_frame,
-                }
-                contact box_left_rear: point_plane(wheelset_rear.box_left -> side_frame_left.roof_rear) {
-                    preset: axle_box_side_frame,
-                }
-                contact box_right_front: point_plane(wheelset_front.box_right -> side_frame_right.roof_front) {
-                    preset: axle_box_side_frame,
-                }
-                contact box_right_rear: point_plane(wheelset_rear.box_right -> side_frame_right.roof_rear) {
-                    preset: axle_box_side_frame,
-                }
+                instance box_left_front = axle_box_in_pedestal(left, front);
+                instance box_left_rear = axle_box_in_pedestal(left, rear);
+                instance box_right_front = axle_box_in_pedestal(right, front);
+                instance box_right_rear = axle_box_in_pedestal(right, rear);
                 body bolster {
                     mass: 596 kg,
                     inertia: (323, 7.25, 326.3) kg m2,
@@ -354,6 +441,7 @@ macro_rules! freight_wagon {
                 instance wedge_right_rear = wedge(b, right, rear, wedge_angle);
                 contact centre_plate: point_plane(car_body.[face_1[b], face_2[b], face_3[b], face_4[b]] -> bolster.bowl) {
                     preset: centre_plate_bowl,
+                    mu0: centre_plate_friction, mu_inf: centre_plate_friction * (0.17 / 0.20),
                 }
                 contact bowl_wall_1: point_plane(car_body.rim_1[b] -> bolster.wall_1) { preset: centre_plate_bowl, clearance: 1 mm }
                 contact bowl_wall_2: point_plane(car_body.rim_2[b] -> bolster.wall_2) { preset: centre_plate_bowl, clearance: 1 mm }
@@ -452,6 +540,9 @@ macro_rules! freight_wagon {
             fn output_units() -> &'static [&'static str] {
                 Self::OUTPUT_UNITS
             }
+            fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+                self.params.set(name, value)
+            }
             fn parameters(&self) -> Vec<(&'static str, &'static str, f64)> {
                 let values = self.params.to_array();
                 (0..values.len())
@@ -522,7 +613,7 @@ impl StaticDrops {
         let wheel_load = (car_body_mass + 2.0 * mass::BOGIE) * GRAVITY / 8.0;
         let wheelset = static_penetration(&element, wheel_load).map_err(|e| e.0)?;
         let box_load = axle_load(car_body_mass) / 2.0;
-        let bogie = wheelset + box_load / AXLE_BOX_KC;
+        let bogie = wheelset + box_load / (AXLE_BOX_ROOF_POINTS * AXLE_BOX_KC);
         let plate_load = car_body_mass * GRAVITY / 2.0;
         let car_body = bogie + plate_load / (CENTRE_PLATE_FACE_POINTS * CENTRE_PLATE_KC);
         Ok(Self {
@@ -565,6 +656,9 @@ pub trait FreightWagon: System + Sized {
     fn output_units() -> &'static [&'static str];
     /// Run-time parameters: name, SI unit, value.
     fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
+    /// Sets the run-time parameter `name` (SI value); an error names the
+    /// known parameters.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
 
     /// Index of the state called `name`.
     fn state_index(name: &str) -> Option<usize> {

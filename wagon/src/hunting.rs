@@ -3,6 +3,7 @@
 //! its amplitude, whether it hunts, its frequency and flange contact.
 
 use crate::flange::FlangeOnset;
+use crate::motions::{motion_amplitudes, MotionAmplitude};
 use crate::vehicle::{HuntingVehicle, LEAD_LATERAL, LEAD_LATERAL_VELOCITY};
 use runtime::solver::{Park, Recorder, SolveError, SolveStats};
 use serde::{Deserialize, Serialize};
@@ -151,6 +152,9 @@ pub struct HuntingSummary {
     pub analysis: Analysis,
     pub hunting_criterion: &'static str,
     pub flange_contact_onset: FlangeOnset,
+    /// The motions that show why it hunts, over the same window
+    /// (`crate::motions`).
+    pub motions: Vec<MotionAmplitude>,
     /// Settling run, then the case.
     pub settling: SolveStats,
     pub solver: SolveStats,
@@ -258,6 +262,9 @@ pub fn run_hunting(
         series(LEAD_LATERAL_VELOCITY)?,
         flange,
     );
+    let end = time.last().copied().unwrap_or(0.0);
+    let from = time.partition_point(|&t| t < end - AMPLITUDE_WINDOW);
+    let motions = motion_amplitudes(from, |name| record.state_by_name(name));
     Ok(HuntingResult {
         time,
         record,
@@ -265,6 +272,7 @@ pub fn run_hunting(
             analysis,
             hunting_criterion: HUNTING_CRITERION,
             flange_contact_onset: flange,
+            motions,
             settling,
             solver,
             wall_time_s,

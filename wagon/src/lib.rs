@@ -7,6 +7,7 @@ pub mod cli;
 pub mod critical;
 pub mod flange;
 pub mod hunting;
+pub mod motions;
 pub mod plot;
 pub mod sweep;
 pub mod units;

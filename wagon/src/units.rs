@@ -354,6 +354,32 @@ pub fn parse(text: &str) -> Result<Quantity, UnitError> {
     })
 }
 
+/// Parses a quantity in the dimension of the SI unit `si_unit` (as the
+/// models name their parameters' units: "m", "N s/m", "1 (dimensionless)"),
+/// into its SI value: "2mm" for "m" -> 0.002.
+pub fn parse_in(text: &str, si_unit: &str) -> Result<f64, UnitError> {
+    // The models write a pure number's unit "1 (dimensionless)".
+    let want = if si_unit.trim().is_empty() || si_unit.trim_start().starts_with('1') {
+        Dimension::NONE
+    } else {
+        parse_unit(si_unit)
+            .map_err(|why| UnitError(format!("unit '{si_unit}' not understood: {why}")))?
+            .1
+    };
+    let q = parse(text)?;
+    let shown = text.trim();
+    if q.dimension == want {
+        return Ok(q.si);
+    }
+    Err(UnitError(if want == Dimension::NONE {
+        format!("{shown} should be a pure number")
+    } else if !q.has_unit {
+        format!("{shown} has no unit; give it in {si_unit} or a multiple of it (for example {shown}{si_unit})")
+    } else {
+        format!("{shown} is not in units of {si_unit}")
+    }))
+}
+
 /// Parses a quantity that must be of `kind`, into its SI value.
 pub fn parse_as(text: &str, kind: Kind) -> Result<f64, UnitError> {
     let q = parse(text)?;
@@ -669,6 +695,20 @@ mod tests {
             text.contains("58 mm is a length, expected a stiffness like 58 MN/m"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn values_are_read_in_the_dimension_of_a_models_si_unit() {
+        assert!(close(parse_in("2mm", "m").unwrap(), 2e-3));
+        assert!(close(parse_in("15 kN s/m", "N s/m").unwrap(), 15e3));
+        assert!(close(parse_in("0.3", "1 (dimensionless)").unwrap(), 0.3));
+        assert!(close(parse_in("30%", "1 (dimensionless)").unwrap(), 0.3));
+        let no_unit = parse_in("2", "m").unwrap_err().to_string();
+        assert!(no_unit.contains("has no unit") && no_unit.contains("2m"), "{no_unit}");
+        let wrong = parse_in("2 kN", "m").unwrap_err().to_string();
+        assert!(wrong.contains("not in units of m"), "{wrong}");
+        let not_pure = parse_in("2 mm", "1 (dimensionless)").unwrap_err().to_string();
+        assert!(not_pure.contains("pure number"), "{not_pure}");
     }
 
     #[test]

@@ -34,6 +34,10 @@ pub trait HuntingVehicle: System {
     fn leading_wheelset_x(&self) -> f64;
     /// Unit of an output, as the DSL inferred it ("N", "m", ...).
     fn output_unit(&self, name: &str) -> Option<&'static str>;
+    /// Run-time parameters: name, SI unit, value.
+    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
+    /// Sets a run-time parameter by name (SI value).
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
 }
 
 /// Every wagon of the `freight_wagon!` family is a hunting vehicle.
@@ -57,6 +61,12 @@ impl<W: FreightWagon> HuntingVehicle for W {
         let names = self.output_names();
         let i = names.iter().position(|n| n == name)?;
         W::output_units().get(i).copied()
+    }
+    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)> {
+        FreightWagon::parameters(self)
+    }
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        FreightWagon::set_parameter(self, name, value)
     }
 }
 

@@ -212,6 +212,22 @@ fn bad_inputs_are_refused_with_a_message() {
         &wagon(&["critical-speed", "--end-speed", "30m/s", "--out", out_s]),
         "below the start speed",
     );
+    assert_refused(
+        &wagon(&["hunting", "--set", "bowl_friction=0.3", "--out", out_s]),
+        "the model has no parameter bowl_friction; it has car_body_mass",
+    );
+    assert_refused(
+        &wagon(&["hunting", "--set", "pedestal_clearance_x=2", "--out", out_s]),
+        "2 has no unit; give it in m",
+    );
+    assert_refused(
+        &wagon(&["hunting", "--set", "speed=3m/s", "--out", out_s]),
+        "speed is set by the case",
+    );
+    assert_refused(
+        &wagon(&["hunting", "--set", "axle_box_friction", "--out", out_s]),
+        "expected NAME=VALUE",
+    );
     // Nothing was started: no folder for the refused runs (the bad-input
     // checks come before any output).
     assert!(!out.exists());
@@ -227,6 +243,8 @@ fn a_short_hunting_case_writes_every_body_the_forces_and_plots() {
         "0.3s",
         "--sample",
         "10ms",
+        "--set",
+        "pedestal_clearance_y=4mm",
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -290,6 +308,22 @@ fn a_short_hunting_case_writes_every_body_the_forces_and_plots() {
         assert!(summary[key].as_f64().unwrap().is_finite(), "{key}");
     }
     assert!(summary["hunting"].is_boolean());
+    // The run's parameters, `--set` included, and the motions that explain it.
+    let parameter = |name: &str| {
+        summary["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == name)
+            .unwrap_or_else(|| panic!("no parameter {name}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(parameter("pedestal_clearance_y"), 4e-3);
+    assert_eq!(parameter("speed"), 23.0);
+    let motions = summary["motions"].as_array().unwrap();
+    assert!(motions.iter().any(|m| m["motion"] == "leading bogie warp"));
+    assert!(motions.iter().all(|m| m["amplitude"].as_f64().unwrap() >= 0.0));
     assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);
     for png in [
         "phase_plane.png",

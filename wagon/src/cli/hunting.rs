@@ -39,10 +39,84 @@ impl CaseArgs {
     }
 }
 
+/// Run-time parameters of the model changed for a run (no recompiling).
+#[derive(clap::Args, Debug, Default)]
+pub struct ParameterArgs {
+    /// Change a run-time parameter of the model, NAME=VALUE with its unit
+    /// (`wagon models` lists them), e.g. `--set axle_box_friction=0.3
+    /// --set pedestal_clearance_x=1mm`; repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Parameters the case itself sets (speed and irregularity).
+const CASE_PARAMETERS: [&str; 4] = [
+    "speed",
+    "irregularity_amplitude",
+    "irregularity_wavelength",
+    "irregularity_start",
+];
+
+/// A run-time parameter as summary.json records it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Parameter {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub value: f64,
+}
+
+impl ParameterArgs {
+    /// Sets each `--set` on `vehicle`, or says which one is wrong and why.
+    pub fn apply(&self, vehicle: &mut dyn HuntingVehicle) -> Result<(), CliError> {
+        let known = vehicle.parameters();
+        for item in &self.set {
+            let (name, text) = item.split_once('=').ok_or_else(|| {
+                CliError::BadInput(format!(
+                    "--set {item}: expected NAME=VALUE, e.g. --set axle_box_friction=0.3"
+                ))
+            })?;
+            let name = name.trim();
+            if CASE_PARAMETERS.contains(&name) {
+                return Err(CliError::BadInput(format!(
+                    "--set {item}: {name} is set by the case (--speed, --disturbance)"
+                )));
+            }
+            let (_, unit, _) = known.iter().find(|(n, _, _)| *n == name).ok_or_else(|| {
+                let names: Vec<&str> = known
+                    .iter()
+                    .map(|(n, _, _)| *n)
+                    .filter(|n| !CASE_PARAMETERS.contains(n))
+                    .collect();
+                CliError::BadInput(format!(
+                    "--set {item}: the model has no parameter {name}; it has {}",
+                    names.join(", ")
+                ))
+            })?;
+            let value = units::parse_in(text, unit)
+                .map_err(|e| CliError::BadInput(format!("--set {item}: {e}")))?;
+            vehicle
+                .set_parameter(name, value)
+                .map_err(|e| CliError::BadInput(format!("--set {item}: {e}")))?;
+        }
+        Ok(())
+    }
+}
+
+/// Every run-time parameter of `vehicle` with its value.
+pub fn parameters(vehicle: &dyn HuntingVehicle) -> Vec<Parameter> {
+    vehicle
+        .parameters()
+        .into_iter()
+        .map(|(name, unit, value)| Parameter { name, unit, value })
+        .collect()
+}
+
 #[derive(clap::Args, Debug)]
 pub struct Args {
     #[command(flatten)]
     pub case: CaseArgs,
+    #[command(flatten)]
+    pub parameters: ParameterArgs,
     /// Interval of the rows of timeseries.csv, a multiple of 1 ms (the
     /// summary is computed from the 1 ms record whatever this is).
     #[arg(long, value_parser = units::time, default_value = "5ms")]
@@ -69,6 +143,8 @@ struct Summary<'a> {
     model: &'a str,
     case: &'a HuntingCase,
     sample_s: f64,
+    /// The model's run-time parameters as run (the case's and `--set`'s included).
+    parameters: Vec<Parameter>,
     #[serde(flatten)]
     summary: &'a hunting::HuntingSummary,
 }
@@ -91,8 +167,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let case = args.case.case();
     case.check()?;
     let onset = flange::standard_onset().map_err(CliError::Failed)?;
-    let out = OutputDir::create(&args.out)?;
     let mut wagon = entry.build();
+    args.parameters.apply(wagon.as_mut())?;
+    let out = OutputDir::create(&args.out)?;
     let mut progress = Progress::new("hunting", case.duration);
     let result = hunting::run_hunting(wagon.as_mut(), &case, onset, |t| progress.set_time(t));
     progress.finish();
@@ -104,6 +181,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             model: entry.name,
             case: &case,
             sample_s: args.sample,
+            parameters: parameters(wagon.as_ref()),
             summary: &result.summary,
         },
     )?;
@@ -127,6 +205,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         s.real_time_factor,
         out.path().display()
     );
+    for m in &s.motions {
+        let (value, unit) = match m.unit {
+            "rad" => (m.amplitude * 1e3, "mrad"),
+            _ => (m.amplitude * 1e3, "mm"),
+        };
+        println!("  {:<52} {value:7.2} {unit}", m.motion);
+    }
     Ok(())
 }
 
