@@ -10,7 +10,14 @@
 //! rustc release compile time of the emitted code, and compiled against
 //! interpreted evaluation time, measured in the same run. The split size of
 //! the emitted functions is `SCALING_MAX_OPS` (default 2000); with
-//! `SCALING_KEEP` set, the emitted code and its binary are kept for study.
+//! `SCALING_KEEP` set, the emitted code and its binary are kept for study;
+//! `SCALING_RUSTFLAGS` adds flags to the rustc call (e.g.
+//! `-C target-cpu=x86-64-v3`).
+//!
+//! The size of the compiled function's machine code is printed too (read
+//! with `nm` where it is installed): the evaluation is straight-line code
+//! far larger than the L1 instruction cache, so its time follows its size
+//! more than its instruction mix.
 
 use std::hint::black_box;
 use std::process::Command;
@@ -257,9 +264,12 @@ fn report() {
     )
     .expect("write emitted code");
     let binary = dir.join("wagon");
+    let extra_flags = std::env::var("SCALING_RUSTFLAGS").unwrap_or_default();
     let compile_start = Instant::now();
     let status = Command::new("rustc")
-        .args(["--edition", "2021", "-C", "opt-level=3", "-o"])
+        .args(["--edition", "2021", "-C", "opt-level=3"])
+        .args(extra_flags.split_whitespace())
+        .arg("-o")
         .arg(&binary)
         .arg(&source)
         .status()
@@ -267,9 +277,16 @@ fn report() {
     let compile = compile_start.elapsed();
     assert!(status.success(), "rustc failed on {}", source.display());
     println!(
-        "  rustc -C opt-level=3 of the emitted code: {:.2} s",
+        "  rustc -C opt-level=3{}{extra_flags} of the emitted code: {:.2} s",
+        if extra_flags.is_empty() { "" } else { " " },
         compile.as_secs_f64()
     );
+    if let Some(bytes) = machine_code_bytes(&binary) {
+        println!(
+            "  machine code of the emitted function: {:.0} KB",
+            bytes as f64 / 1e3
+        );
+    }
     println!(
         "  pipeline (generate + compile): {:.2} s",
         (printed + compile).as_secs_f64()
@@ -296,6 +313,30 @@ fn report() {
     } else {
         std::fs::remove_dir_all(&dir).ok();
     }
+}
+
+/// Total size of the emitted function `wagon` and its parts in `binary`
+/// (the symbols under `wagon::wagon`, mangled `_ZN5wagon5wagon...`; the
+/// timing `main` is `_ZN5wagon4main...`), from `nm -S`; None where nm is
+/// not installed.
+fn machine_code_bytes(binary: &std::path::Path) -> Option<u64> {
+    let listing = Command::new("nm").arg("-S").arg(binary).output().ok()?;
+    let text = String::from_utf8_lossy(&listing.stdout);
+    let total = text
+        .lines()
+        .filter_map(|line| {
+            let mut fields = line.split_whitespace();
+            let (_address, size, _kind, name) = (
+                fields.next()?,
+                fields.next()?,
+                fields.next()?,
+                fields.next()?,
+            );
+            let emitted = name.starts_with("_ZN5wagon5wagon");
+            emitted.then(|| u64::from_str_radix(size, 16).ok())?
+        })
+        .sum();
+    Some(total)
 }
 
 fn main() {
