@@ -23,7 +23,9 @@ use Tree::*;
 const N_VARS: usize = 3;
 
 /// The tree evaluated directly; None once any intermediate value is not
-/// finite (where `x * 0 -> 0` and `x - x -> 0` are meant to differ).
+/// finite (where `x * 0 -> 0` and `x - x -> 0` are meant to differ), or at
+/// atan2(0, x <= 0), whose value hangs on the zeros' signs, which `x * 0 -> 0`
+/// does not keep (atan2(-0, -1) = -pi, atan2(0, -1) = pi, atan2(-0, -0) = -pi).
 /// `perturb` scales every leaf value, for the conditioning estimate.
 fn direct(t: &Tree, vars: &[f64], perturb: &dyn Fn(f64) -> f64) -> Option<f64> {
     let value = match t {
@@ -59,6 +61,7 @@ fn direct(t: &Tree, vars: &[f64], perturb: &dyn Fn(f64) -> f64) -> Option<f64> {
                 Binary::Mul => a * b,
                 Binary::Div => a / b,
                 Binary::Powf => a.powf(b),
+                Binary::Atan2 if a == 0.0 && b <= 0.0 => return None,
                 Binary::Atan2 => a.atan2(b),
                 Binary::Min => a.min(b),
                 Binary::Max => a.max(b),
