@@ -176,6 +176,13 @@ macro_rules! freight_wagon {
                 pedestal_clearance_x: 2 mm,
                 /// Gap between an axle box and each lateral stop (inner and outer).
                 pedestal_clearance_y: 5 mm,
+                /// Breakaway friction coefficient of the wedges on the side-frame
+                /// columns (Table 2.3: 0.30; sliding 0.25 / 0.30 of it).
+                wedge_column_friction: 0.30,
+                /// Longitudinal stiffness between a bogie's two side frames at
+                /// its centre, as a cross brace gives (none in the 18-100):
+                /// it resists the bogie's warp.
+                side_frame_brace_stiffness: 0 N/m,
                 /// Viscous damping of the nests along x, y, z, only to settle to
                 /// equilibrium (`Wagon::settle`); zero in every run (SPEC section 2).
                 settling_damping: 0 N s/m,
@@ -246,6 +253,7 @@ macro_rules! freight_wagon {
                 }
                 contact column: point_plane(wedge.[a1, a2, a3, a4] -> side_frame[s].column[e]) {
                     preset: wedge_side_frame,
+                    mu0: wedge_column_friction, mu_inf: wedge_column_friction * (0.25 / 0.30),
                 }
                 contact slope: point_plane(wedge.[b1, b2, b3, b4] -> bolster.slope[s][e]) {
                     preset: wedge_bolster,
@@ -354,6 +362,8 @@ macro_rules! freight_wagon {
                     marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
                     marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
                     marker nest at (0, 0, 0.071 m);
+                    // The bogie centre, where a cross brace would join the frames.
+                    marker brace at (0, -0.978 m, 0);
                     // Pedestal roofs over the axle boxes, normal down.
                     marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
                     marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
@@ -377,6 +387,7 @@ macro_rules! freight_wagon {
                     marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
                     marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
                     marker nest at (0, 0, 0.071 m);
+                    marker brace at (0, 0.978 m, 0);
                     // Pedestal roofs over the axle boxes, normal down.
                     marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
                     marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
@@ -390,6 +401,9 @@ macro_rules! freight_wagon {
                     marker jaw_aft_rear at (-0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
                     marker stop_outer_rear at (-0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
                     marker stop_inner_rear at (-0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                }
+                spring brace: bushing(side_frame_left.brace -> side_frame_right.brace) {
+                    k: (side_frame_brace_stiffness, 0, 0, 0, 0, 0),
                 }
                 instance box_left_front = axle_box_in_pedestal(left, front);
                 instance box_left_rear = axle_box_in_pedestal(left, rear);
