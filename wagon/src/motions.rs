@@ -39,13 +39,17 @@ const MOTIONS: &[Motion] = &[
         terms: &[("front.wheelset_front.rz", 1.0)],
     },
     Motion {
-        // The side frames shifted against each other along the track, per
-        // their lateral distance: the bogie's parallelogram (lozenge) mode.
+        // The bogie's parallelogram (lozenge) mode: the axles turned against
+        // the side frames, from the frames' shift along the track per their
+        // lateral distance, less their own yaw (a rigid bogie's turning
+        // shifts them too).
         name: "leading bogie warp",
         unit: "rad",
         terms: &[
-            ("front.side_frame_left.x", WARP),
-            ("front.side_frame_right.x", -WARP),
+            ("front.side_frame_left.x", -WARP),
+            ("front.side_frame_right.x", WARP),
+            ("front.side_frame_left.rz", -0.5),
+            ("front.side_frame_right.rz", -0.5),
         ],
     },
     Motion {
@@ -138,7 +142,7 @@ mod tests {
     /// A bogie in pure warp: the side frames shifted by +-d along the track,
     /// not turning; the wheelsets turned by d / 0.978 with them.
     #[test]
-    fn pure_warp_shows_as_warp_and_as_wheelsets_turning_in_the_pedestals() {
+    fn warp_is_told_from_the_bogie_turning_rigidly() {
         let d = 2e-3;
         let phase: Vec<f64> = (0..200).map(|k| (k as f64 * 0.1).sin()).collect();
         let scaled = |a: f64, b: f64| -> Vec<f64> { phase.iter().map(|p| a + b * p).collect() };
@@ -166,5 +170,23 @@ mod tests {
         // The bolster's and car body's coordinates are missing: their
         // motions are left out.
         assert!(a.iter().all(|m| !m.motion.contains("car body")));
+
+        // The same bogie turning rigidly by psi: the frames shift by
+        // -+0.978 psi and turn by psi, the wheelset turns with them; no warp.
+        let psi = 2e-3;
+        c.insert("front.side_frame_left.x", scaled(4.325, -SIDE_FRAME_Y * psi));
+        c.insert("front.side_frame_right.x", scaled(4.325, SIDE_FRAME_Y * psi));
+        for turning in [
+            "front.side_frame_left.rz",
+            "front.side_frame_right.rz",
+            "front.wheelset_front.rz",
+        ] {
+            c.insert(turning, scaled(0.0, psi));
+        }
+        let a = motion_amplitudes(0, |n| c.get(n).map(|v| v.as_slice()));
+        let of = |name: &str| a.iter().find(|m| m.motion == name).unwrap().amplitude;
+        assert!(of("leading bogie warp") < 1e-15);
+        assert!(of("leading wheelset yaw relative to its side frames") < 1e-15);
+        assert!((of("leading bogie side-frame yaw") - psi).abs() < 1e-4 * psi);
     }
 }
