@@ -164,9 +164,14 @@ mod tests {
         // max |sin(0.1 k)| over 200 samples is 1 to 1e-4.
         let warp = d / SIDE_FRAME_Y;
         assert!((of("leading bogie warp") - warp).abs() < 1e-4 * warp);
-        assert!((of("leading wheelset yaw relative to its side frames") - warp).abs() < 1e-4 * warp);
+        assert!(
+            (of("leading wheelset yaw relative to its side frames") - warp).abs() < 1e-4 * warp
+        );
         assert_eq!(of("leading bogie side-frame yaw"), 0.0);
-        assert_eq!(of("leading wheelset lateral relative to its side frames"), 0.0);
+        assert_eq!(
+            of("leading wheelset lateral relative to its side frames"),
+            0.0
+        );
         // The bolster's and car body's coordinates are missing: their
         // motions are left out.
         assert!(a.iter().all(|m| !m.motion.contains("car body")));
@@ -174,8 +179,14 @@ mod tests {
         // The same bogie turning rigidly by psi: the frames shift by
         // -+0.978 psi and turn by psi, the wheelset turns with them; no warp.
         let psi = 2e-3;
-        c.insert("front.side_frame_left.x", scaled(4.325, -SIDE_FRAME_Y * psi));
-        c.insert("front.side_frame_right.x", scaled(4.325, SIDE_FRAME_Y * psi));
+        c.insert(
+            "front.side_frame_left.x",
+            scaled(4.325, -SIDE_FRAME_Y * psi),
+        );
+        c.insert(
+            "front.side_frame_right.x",
+            scaled(4.325, SIDE_FRAME_Y * psi),
+        );
         for turning in [
             "front.side_frame_left.rz",
             "front.side_frame_right.rz",

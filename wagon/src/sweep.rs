@@ -20,6 +20,10 @@ pub struct SweepSettings {
     pub duration_s: f64,
     pub speeds_m_per_s: Vec<f64>,
     pub disturbances_m: Vec<f64>,
+    /// The model's run-time parameters changed for every case
+    /// (`--set NAME=VALUE`, as given).
+    #[serde(default)]
+    pub set: Vec<String>,
 }
 
 /// Largest number of values in a range (a typo like `1..6:0.0005` would
@@ -286,6 +290,9 @@ fn differences(old: &SweepSettings, new: &SweepSettings) -> String {
             old.disturbances_m, new.disturbances_m
         ));
     }
+    if old.set != new.set {
+        d.push(format!("--set {:?} there, {:?} asked", old.set, new.set));
+    }
     d.join("; ")
 }
 
@@ -364,6 +371,7 @@ mod tests {
             duration_s: 1.0,
             speeds_m_per_s: vec![19.0, 20.0],
             disturbances_m: vec![1e-3, 2e-3, 3e-3],
+            set: vec!["side_frame_brace_stiffness=1MN/m".into()],
         }
     }
 
@@ -409,6 +417,22 @@ mod tests {
         assert!(parse_range("1..6:0.0001", 1.0)
             .unwrap_err()
             .contains("coarser"));
+    }
+
+    #[test]
+    fn a_folder_refuses_a_sweep_with_other_parameters() {
+        let dir = std::env::temp_dir().join(format!("sweep-set-{}", std::process::id()));
+        fs::remove_dir_all(&dir).ok();
+        let s = settings();
+        SweepDir::open(&dir, &s).unwrap();
+        SweepDir::open(&dir, &s).unwrap();
+        let other = SweepSettings { set: vec![], ..s };
+        let e = SweepDir::open(&dir, &other).err().unwrap();
+        assert!(
+            e.contains("--set [\"side_frame_brace_stiffness=1MN/m\"] there"),
+            "{e}"
+        );
+        fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

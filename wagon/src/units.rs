@@ -704,10 +704,15 @@ mod tests {
         assert!(close(parse_in("0.3", "1 (dimensionless)").unwrap(), 0.3));
         assert!(close(parse_in("30%", "1 (dimensionless)").unwrap(), 0.3));
         let no_unit = parse_in("2", "m").unwrap_err().to_string();
-        assert!(no_unit.contains("has no unit") && no_unit.contains("2m"), "{no_unit}");
+        assert!(
+            no_unit.contains("has no unit") && no_unit.contains("2m"),
+            "{no_unit}"
+        );
         let wrong = parse_in("2 kN", "m").unwrap_err().to_string();
         assert!(wrong.contains("not in units of m"), "{wrong}");
-        let not_pure = parse_in("2 mm", "1 (dimensionless)").unwrap_err().to_string();
+        let not_pure = parse_in("2 mm", "1 (dimensionless)")
+            .unwrap_err()
+            .to_string();
         assert!(not_pure.contains("pure number"), "{not_pure}");
     }
 

@@ -323,7 +323,9 @@ fn a_short_hunting_case_writes_every_body_the_forces_and_plots() {
     assert_eq!(parameter("speed"), 23.0);
     let motions = summary["motions"].as_array().unwrap();
     assert!(motions.iter().any(|m| m["motion"] == "leading bogie warp"));
-    assert!(motions.iter().all(|m| m["amplitude"].as_f64().unwrap() >= 0.0));
+    assert!(motions
+        .iter()
+        .all(|m| m["amplitude"].as_f64().unwrap() >= 0.0));
     assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);
     for png in [
         "phase_plane.png",

@@ -1,6 +1,7 @@
 //! `wagon critical-speed`: the nonlinear critical speed by the ramp-down
 //! method (crate::critical), with the method's settings in summary.json.
 
+use super::hunting::{parameters, Parameter, ParameterArgs};
 use super::output::{Column, OutputDir};
 use super::CliError;
 use crate::critical::{ramp_down, RampPoint, RampSettings};
@@ -40,6 +41,8 @@ pub struct Args {
     /// The wagon model (`wagon models` lists them).
     #[arg(long, default_value = vehicle::DEFAULT_MODEL)]
     pub model: String,
+    #[command(flatten)]
+    pub parameters: ParameterArgs,
     /// Results folder (created if absent).
     #[arg(long, default_value = "out/critical-speed")]
     pub out: PathBuf,
@@ -50,6 +53,8 @@ struct Summary<'a> {
     model: &'a str,
     method: &'static str,
     settings: &'a RampSettings,
+    /// The model's run-time parameters (`--set` included; the speed as at the end).
+    parameters: Vec<Parameter>,
     /// None when the oscillation lasted down to the end speed.
     critical_speed_m_per_s: Option<f64>,
     windows: &'a [RampPoint],
@@ -70,13 +75,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         end_speed_m_per_s: args.end_speed,
     };
     settings.check().map_err(CliError::BadInput)?;
+    let mut wagon = entry.build();
+    args.parameters.apply(wagon.as_mut())?;
     let out = OutputDir::create(&args.out)?;
     let span = settings.start_speed_m_per_s - settings.end_speed_m_per_s;
     let bar = ProgressBar::new(1000);
     if let Ok(style) = ProgressStyle::with_template("ramp [{bar:40}] {msg} (elapsed {elapsed})") {
         bar.set_style(style.progress_chars("=> "));
     }
-    let mut wagon = entry.build();
     let ramp = ramp_down(wagon.as_mut(), &settings, |v| {
         bar.set_position(((settings.start_speed_m_per_s - v) / span * 1000.0) as u64);
         bar.set_message(format!("{v:.2} m/s"));
@@ -156,6 +162,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                      speed lowered in steps; critical speed where the window's amplitude \
                      first falls below the threshold (linear between windows)",
             settings: &settings,
+            parameters: parameters(wagon.as_ref()),
             critical_speed_m_per_s: ramp.critical_speed_m_per_s,
             windows: &ramp.points,
             steps: ramp.steps,

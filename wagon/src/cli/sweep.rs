@@ -3,6 +3,7 @@
 //! bifurcation table, its plot (the source's Figure 2.8) and the threshold
 //! disturbance per speed.
 
+use super::hunting::ParameterArgs;
 use super::output::OutputDir;
 use super::CliError;
 use crate::flange::{self, FlangeOnset};
@@ -42,6 +43,8 @@ pub struct Args {
     /// The wagon model (`wagon models` lists them).
     #[arg(long, default_value = vehicle::DEFAULT_MODEL)]
     pub model: String,
+    #[command(flatten)]
+    pub parameters: ParameterArgs,
     /// Results folder: the sweep's case files, then its tables and plots.
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
@@ -64,13 +67,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         return merge(args);
     }
     let bad = CliError::BadInput;
-    vehicle::vehicle(&args.model).map_err(bad)?;
+    // Bad parameters are refused before any case runs.
+    args.parameters
+        .apply(vehicle::vehicle(&args.model).map_err(bad)?.build().as_mut())?;
     let settings = SweepSettings {
         model: args.model.clone(),
         duration_s: args.duration,
         speeds_m_per_s: parse_range(&args.speeds, 1.0).map_err(|e| bad(format!("--speeds {e}")))?,
         disturbances_m: parse_range(&args.disturbances, 1e-3)
             .map_err(|e| bad(format!("--disturbances {e}")))?,
+        set: args.parameters.set.clone(),
     };
     for case in settings.cases() {
         case.check()?;
@@ -125,10 +131,16 @@ fn run_cases(
         bar.set_style(style.progress_chars("=> "));
     }
     let entry = vehicle::vehicle(&dir.settings.model).map_err(CliError::BadInput)?;
+    let parameters = ParameterArgs {
+        set: dir.settings.set.clone(),
+    };
     let outcomes: Vec<Result<(), String>> = pool.install(|| {
         todo.par_iter()
             .map(|case| {
                 let mut wagon = entry.build();
+                parameters
+                    .apply(wagon.as_mut())
+                    .map_err(|e| e.to_string())?;
                 let what = format!("{} m/s, {} mm", case.speed, case.disturbance * 1e3);
                 let result = hunting::run_hunting(wagon.as_mut(), case, onset, |_| {})
                     .map_err(|e| format!("{what}: {e}"))?;
