@@ -3,7 +3,7 @@
 //! figures with their differences from the first model, and optionally
 //! each model's hunting threshold per speed (a sweep per model, resumable).
 
-use super::hunting::CaseArgs;
+use super::hunting::{CaseArgs, ParameterArgs};
 use super::output::OutputDir;
 use super::sweep;
 use super::CliError;
@@ -28,6 +28,9 @@ pub struct Args {
     /// The side-by-side case (its duration is also the thresholds' cases').
     #[command(flatten)]
     pub hunting: CaseArgs,
+    /// Parameters changed on every model alike.
+    #[command(flatten)]
+    pub parameters: ParameterArgs,
     /// Also find each model's hunting threshold at these speeds (m/s,
     /// from..to:step or one value), over `--disturbances`.
     #[arg(long)]
@@ -102,7 +105,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         if args.models[..k].contains(m) {
             return Err(bad(format!("--models names {m} twice")));
         }
-        entries.push(vehicle::vehicle(m).map_err(bad)?);
+        let entry = vehicle::vehicle(m).map_err(bad)?;
+        args.parameters.apply(entry.build().as_mut())?;
+        entries.push(entry);
     }
     let case = args.hunting.case();
     case.check()?;
@@ -120,6 +125,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .par_iter()
         .map(|entry| {
             let mut wagon = entry.build();
+            args.parameters.apply(wagon.as_mut())?;
             hunting::run_hunting(wagon.as_mut(), &case, onset, |_| {})
                 .map_err(|e| CliError::Failed(format!("model {}: {e}", entry.name)))
         })
@@ -151,6 +157,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 shard: "0/1".into(),
                 merge: Vec::new(),
                 model: m.clone(),
+                parameters: ParameterArgs {
+                    set: args.parameters.set.clone(),
+                },
                 out: dir.clone(),
             })?;
             let settings = SweepDir::read_settings(&dir).map_err(CliError::Failed)?;
