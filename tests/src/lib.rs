@@ -61,6 +61,21 @@ pub fn check_jacobian_with_scales(
     y: &[f64],
     scale: &[f64],
 ) -> JacobianCheck {
+    let steps: Vec<f64> = y
+        .iter()
+        .zip(scale)
+        .map(|(v, s)| 1e-6 * v.abs().max(*s))
+        .collect();
+    check_jacobian_with_steps(sys, t, y, &steps)
+}
+
+/// [`check_jacobian`] with the difference step of each state given.
+pub fn check_jacobian_with_steps(
+    sys: &mut dyn System,
+    t: f64,
+    y: &[f64],
+    steps: &[f64],
+) -> JacobianCheck {
     let n = sys.n_states();
     let pattern = sys.jacobian_pattern().clone();
     let mut values = vec![0.0; pattern.nnz()];
@@ -79,7 +94,7 @@ pub fn check_jacobian_with_scales(
         missing: Vec::new(),
     };
     for c in 0..n {
-        let h = 1e-6 * y[c].abs().max(scale[c]);
+        let h = steps[c];
         yy[c] = y[c] + h;
         sys.rhs(t, &yy, &mut fp);
         yy[c] = y[c] - h;

@@ -9,7 +9,7 @@ use models::wagon::{mass, FreightWagon, StateKind, AXLE_LOADS, GRAVITY};
 use models::wagon_variants::{visit_wagon, WagonVisitor, WAGON_MODELS};
 use runtime::solver::{Park, Recorder};
 use runtime::System;
-use tests::{check_jacobian_with_scales, perturbed};
+use tests::{check_jacobian_with_steps, perturbed};
 
 fn output(sys: &mut dyn System, t: f64, y: &[f64], name: &str) -> f64 {
     let names = sys.output_names();
@@ -92,23 +92,23 @@ impl WagonVisitor for JacobianAtSpeed {
             .integrate(&mut wagon, 0.05, 0.1, &mut y, &mut Recorder::none())
             .expect("runs");
         let ys = perturbed(&y, 1e-9, 7);
-        // Steps: 1 nm on coordinates and speeds, 1e-6 of the 10 um stick
-        // deformation on the friction states (the slip blend spans 2 % of it).
-        let scale: Vec<f64> = W::state_names()
+        // Steps: 10 nm (or nrad) on coordinates: the Hertz patch and
+        // FASTSIM's cells make the rhs piecewise smooth on a sub-micrometre
+        // scale, and 1e-6 of a wheelset's 0.475 m height (0.5 um) straddled
+        // those pieces (8 % off in d wz / d z of one wheelset, while
+        // differences at 10 nm agree with the Jacobian to 2e-4); 1e-6 of the
+        // speeds (at least 1 nm/s); 1e-11 m, 1e-6 of the 10 um stick
+        // deformation, on the friction states (the slip blend spans 2 % of it).
+        let steps: Vec<f64> = W::state_names()
             .iter()
-            .map(|n| match StateKind::of(n) {
-                StateKind::Friction => 1e-5,
-                _ => 1e-3,
+            .zip(&ys)
+            .map(|(n, v)| match StateKind::of(n) {
+                StateKind::Position => 1e-8,
+                StateKind::Velocity => 1e-6 * v.abs().max(1e-3),
+                StateKind::Friction => 1e-11,
             })
             .collect();
-        let jc = check_jacobian_with_scales(&mut wagon, 0.1, &ys, &scale);
-        // The wheel/rail pose partials are central differences of FASTSIM
-        // (piecewise smooth in its cells) and of the contact search. The
-        // worst entries are all in the columns of the wheelsets' pitch
-        // angles (couplings of their roll, pitch and yaw accelerations to
-        // the spin angle, through the body axes): 1.4e-2 empty, 4.7e-2
-        // loaded; every other column agrees closer. Not yet explained; a
-        // wrong sign or a missing chain-rule term shows as an O(1) error.
+        let jc = check_jacobian_with_steps(&mut wagon, 0.1, &ys, &steps);
         println!("{name}: {:e}", jc.max_rel_error);
         jc.assert_within(6e-2, &wagon);
     }
