@@ -144,7 +144,9 @@ mod tests {
     #[test]
     fn warp_is_told_from_the_bogie_turning_rigidly() {
         let d = 2e-3;
-        let phase: Vec<f64> = (0..200).map(|k| (k as f64 * 0.1).sin()).collect();
+        let phase: Vec<f64> = (0..200)
+            .map(|k| (std::f64::consts::TAU * k as f64 / 40.0).sin())
+            .collect();
         let scaled = |a: f64, b: f64| -> Vec<f64> { phase.iter().map(|p| a + b * p).collect() };
         let mut c: HashMap<&str, Vec<f64>> = HashMap::new();
         c.insert("front.side_frame_left.x", scaled(4.325, d));
@@ -161,7 +163,7 @@ mod tests {
         c.insert("front.side_frame_right.y", vec![-0.978; 200]);
         let a = motion_amplitudes(0, |n| c.get(n).map(|v| v.as_slice()));
         let of = |name: &str| a.iter().find(|m| m.motion == name).unwrap().amplitude;
-        // max |sin(0.1 k)| over 200 samples is 1 to 1e-4.
+        // Five periods of 40 samples: the peaks +-1 are sampled.
         let warp = d / SIDE_FRAME_Y;
         assert!((of("leading bogie warp") - warp).abs() < 1e-4 * warp);
         assert!(
