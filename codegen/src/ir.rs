@@ -97,6 +97,10 @@ pub enum Expr {
     /// (`b` of a spring, the points' body of a contact), in the ground frame;
     /// 0..2 force x, y, z, 3..5 moment about the body's c.g.
     ElementForce(usize, usize),
+    /// Only in outputs: a contact element's slip speed, the largest over its
+    /// points in contact of `|v_t - dz/dt|` (the slider's velocity in the
+    /// friction law, `runtime::contact`): 0 while every loaded point sticks.
+    ContactSlip(usize),
 }
 
 #[allow(clippy::should_implement_trait)]
@@ -152,7 +156,7 @@ impl Expr {
                 let v: Option<Vec<f64>> = args.iter().map(|a| a.eval(params, t)).collect();
                 f.apply(&v?)
             }
-            Expr::Coord(..) | Expr::ElementForce(..) => return None,
+            Expr::Coord(..) | Expr::ElementForce(..) | Expr::ContactSlip(..) => return None,
         })
     }
 }

@@ -204,6 +204,11 @@ case!(
     unknown_output_field,
     edit("wedge_z = wedge.z", "wedge_z = wedge.height")
 );
+case!(slip_of_a_spring, format!("{BASE}output s = seat.slip;"));
+case!(
+    slip_of_an_unknown_contact,
+    format!("{BASE}output s = colum.slip;")
+);
 case!(
     ground_with_a_mass,
     format!("{BASE}body ground {{ mass: 5 kg, marker m0 at (0, 0, 0); }}")

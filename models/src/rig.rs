@@ -133,6 +133,11 @@ model! {
         output slope_fx = slope.fx;
         output slope_fz = slope.fz;
         output wall_fy = wall_plus.fy + wall_minus.fy;
+        // Slip speed of each contact group, the fastest of its loaded
+        // points: 0 while they all stick.
+        output column_slip = column.slip;
+        output slope_slip = slope.slip;
+        output wall_slip = max(wall_plus.slip, wall_minus.slip);
     }
     instance wedge_left_front = wedge(left, front);
     instance wedge_left_rear = wedge(left, rear);
@@ -165,6 +170,9 @@ pub enum Load {
     /// Static spring deflection raised to 30 mm (SPEC section 4).
     Loaded,
 }
+
+/// Each wedge's slip outputs: contact groups A (column), B (slope), C (walls).
+pub const SLIP_GROUPS: [&str; 3] = ["column_slip", "slope_slip", "wall_slip"];
 
 /// Masses and stiffnesses the static preload follows from (SPEC Tables 2.1, 2.2).
 const BOLSTER_MASS: f64 = 596.0;
@@ -398,6 +406,9 @@ pub struct RigResult {
     pub lateral_force: Vec<f64>,
     /// Each wedge's contact forces (on the wedge, ground axes), N.
     pub wedge_forces: Vec<(String, Vec<f64>)>,
+    /// Slip speed of each wedge's contact groups (`column_slip` A,
+    /// `slope_slip` B, `wall_slip` C), m/s: 0 while the group sticks.
+    pub wedge_slip: Vec<(String, Vec<f64>)>,
     pub summary: RigSummary,
 }
 
@@ -470,10 +481,15 @@ pub fn run_with(
         displacement.iter_mut().for_each(|z| *z -= z0);
     }
     let mut wedge_forces = Vec::new();
+    let mut wedge_slip = Vec::new();
     for wedge in WEDGES {
         for field in ["column_fx", "column_fz", "slope_fx", "slope_fz", "wall_fy"] {
             let name = format!("{wedge}.{field}");
             wedge_forces.push((name.clone(), column(&name)?));
+        }
+        for field in SLIP_GROUPS {
+            let name = format!("{wedge}.{field}");
+            wedge_slip.push((name.clone(), column(&name)?));
         }
     }
     let mut result = RigResult {
@@ -484,6 +500,7 @@ pub fn run_with(
         vertical_force: column("bolster_fz")?,
         lateral_force: column("bolster_fy")?,
         wedge_forces,
+        wedge_slip,
         summary: RigSummary {
             dissipated_energy_per_cycle: 0.0,
             force_min: 0.0,

@@ -75,6 +75,65 @@ fn vertical_empty_rig_is_a_friction_damper_of_the_hand_calculated_size() {
     );
 }
 
+/// Stick and slip of the column contacts (A) on the vertical run. Mid-stroke
+/// each wedge rides with the bolster (its slope contacts slide at about
+/// 1 mm/s, a hundredth of the drive speed), so the column slip speed is the
+/// bolster's speed. At a reversal the column friction must swing from
+/// +mu N_A to -mu N_A before the wedge slides back: it sticks while the
+/// bolster takes up that force change elastically, at most twice the
+/// stick deformation at the column (2 x 10 um) plus the slope contacts'
+/// compression under 2 mu N_A (N_A = 4.5 kN per wedge, 4 Kc at 45 deg:
+/// 2.7 kN / 116 MN/m = 23 um), about 45 um. Starting from rest at the
+/// reversal at the drive's acceleration A w^2 = 5.9 m/s2 that takes
+/// sqrt(2 x 45 um / 5.9 m/s2) = 3.9 ms.
+#[test]
+fn column_contacts_stick_at_the_reversals_and_slide_with_the_bolster_in_between() {
+    let case = RigCase::new(Direction::Vertical, Load::Empty);
+    let r = rig::run(&case, |_| {}).expect("the rig runs");
+    // The last two drive cycles.
+    let period = 1.0 / case.frequency;
+    let first = r
+        .time
+        .partition_point(|&t| t < r.time[r.time.len() - 1] - 2.0 * period);
+    let (t, v) = (&r.time[first..], &r.velocity[first..]);
+    let peak = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let reversals: Vec<f64> = (1..v.len())
+        .filter(|&i| v[i - 1].signum() != v[i].signum())
+        .map(|i| t[i - 1] + v[i - 1] / (v[i - 1] - v[i]) * (t[i] - t[i - 1]))
+        .collect();
+    assert!(reversals.len() >= 3, "reversals at {reversals:?}");
+    let mut stuck_share = Vec::new();
+    for wedge in rig::WEDGES {
+        let name = format!("{wedge}.column_slip");
+        let (_, slip) = r.wedge_slip.iter().find(|(n, _)| *n == name).expect(&name);
+        let slip = &slip[first..];
+        for i in (0..t.len()).filter(|&i| v[i].abs() > 0.5 * peak) {
+            assert!(
+                (slip[i] / v[i].abs() - 1.0).abs() < 0.03,
+                "{name}: slip {} m/s at bolster speed {} m/s, t = {}",
+                slip[i],
+                v[i],
+                t[i]
+            );
+        }
+        for &tr in &reversals {
+            // The stuck interval around the reversal: exactly zero slip.
+            let at = t.partition_point(|&s| s < tr);
+            let start = (0..at).rev().find(|&i| slip[i] > 0.0).map_or(0, |i| i + 1);
+            let end = (at..t.len())
+                .find(|&i| slip[i] > 0.0)
+                .unwrap_or(t.len() - 1);
+            let (begins, lasts) = (t[start] - tr, t[end] - t[start]);
+            assert!(
+                begins.abs() < 5e-4 && (0.5..2.0).contains(&(lasts / 3.9e-3)),
+                "{name}: stuck from {begins:e} s after the reversal for {lasts:e} s (hand estimate 3.9 ms)"
+            );
+        }
+        stuck_share.push(slip.iter().filter(|&&s| s == 0.0).count() as f64 / slip.len() as f64);
+    }
+    eprintln!("share of the last two cycles the columns stick: {stuck_share:?}");
+}
+
 /// The interpreter with the parameters of `rig`.
 fn interpreted(rig: &WedgeRig) -> InterpretedModel {
     let mut m =

@@ -49,6 +49,9 @@ fn rig_writes_timeseries_summary_and_plots() {
         "bolster lateral displacement [m]",
         "bolster vertical force [N]",
         "wedge_right_rear.wall_fy [N]",
+        "wedge_left_front.column_slip [m/s]",
+        "wedge_left_front.slope_slip [m/s]",
+        "wedge_right_rear.wall_slip [m/s]",
     ] {
         assert!(header.contains(column), "{column} missing from {header}");
     }

@@ -22,6 +22,8 @@ pub struct Targets {
     /// dimensions (revolute and prismatic joints only).
     pub joints: Vec<Option<[(&'static str, Dim); 2]>>,
     pub elements: Vec<String>,
+    /// Per element, whether it is a contact (which also has `slip`).
+    pub contacts: Vec<bool>,
 }
 
 /// Lowers expressions against the parameters, and in outputs against bodies and elements.
@@ -417,10 +419,30 @@ impl Lowerer<'_> {
             };
             return Ok((ir::Expr::ElementForce(element, component), Some(dim)));
         }
+        if word == "slip" {
+            let Some(element) = targets.elements.iter().position(|n| n == target) else {
+                let known = targets
+                    .elements
+                    .iter()
+                    .zip(&targets.contacts)
+                    .filter(|(_, &c)| c)
+                    .map(|(n, _)| n.as_str());
+                return Err(range.error(format!(
+                    "unknown contact `{target}`{}",
+                    hint(target, known, "contacts")
+                )));
+            };
+            if !targets.contacts[element] {
+                return Err(range.error(format!(
+                    "`slip` (slip speed of a contact's friction) is a field of contacts, and `{target}` is not a contact; it has fx, fy, fz, mx, my, mz"
+                )));
+            }
+            return Ok((ir::Expr::ContactSlip(element), Some(Dim::SPEED)));
+        }
         Err(syn::Error::new(
             field.span(),
             format!(
-                "unknown field `{word}`: a body has x, y, z, rx, ry, rz, vx, vy, vz, wx, wy, wz{}; an element has fx, fy, fz, mx, my, mz",
+                "unknown field `{word}`: a body has x, y, z, rx, ry, rz, vx, vy, vz, wx, wy, wz{}; an element has fx, fy, fz, mx, my, mz, and a contact also slip",
                 match body.and_then(|b| targets.joints[b]) {
                     Some([(q, _), (r, _)]) => format!(" and, on its joint, {q} and {r}"),
                     None => String::new(),

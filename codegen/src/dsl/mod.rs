@@ -160,7 +160,9 @@
 //! `body.wx|wy|wz` (rad/s, body axes), a jointed body's `angle` and `rate`
 //! (revolute) or `position` and `speed` (prismatic),
 //! element fields `element.fx|fy|fz` (N) and `mx|my|mz` (N m) of the force on
-//! the element's second body (the points' body of a contact), and
+//! the element's second body (the points' body of a contact), a contact's
+//! `slip` (m/s: the largest slip speed `|v_t - dz/dt|` of the friction law's
+//! slider over its points in contact, exactly 0 while they all stick), and
 //! `sum(pattern.field)` over every body or element whose name matches the
 //! pattern, `*` standing for any text (`sum(wedge_*.slope.fz)`; in a template
 //! the pattern is relative to the instance). The unit is inferred.

@@ -97,6 +97,10 @@ pub fn resolve(model: &ast::Model) -> syn::Result<ir::Model> {
             })
             .collect(),
         elements: elements.iter().map(|e| e.name.clone()).collect(),
+        contacts: elements
+            .iter()
+            .map(|e| matches!(e.kind, ir::ElementKind::PointPlane(_)))
+            .collect(),
     };
     let lower = Lowerer {
         params: &params,

@@ -31,6 +31,34 @@ pub(crate) struct Forces {
     /// Per element: force on its second body (reference frame) and moment
     /// about that body's c.g.
     pub element_wrench: Vec<(V3, V3)>,
+    /// Per element: a contact's points (none for other elements), for its `slip` output.
+    pub contact_points: Vec<Vec<PointSlip>>,
+}
+
+/// What a contact point's slip speed is computed from.
+#[derive(Clone, Copy)]
+pub(crate) struct PointSlip {
+    normal_force: ExprId,
+    /// Velocity of the point relative to the plane, tangent basis.
+    sliding: [ExprId; 2],
+    /// Rate of the friction deformation `z`.
+    z_rate: [ExprId; 2],
+}
+
+impl PointSlip {
+    /// `|v_t - dz/dt|`, the velocity of the friction law's slider, while the
+    /// point is in contact; 0 out of contact (where `z` follows `v_t`
+    /// unloaded and no force slides).
+    fn speed(&self, g: &mut crate::expr::Graph) -> ExprId {
+        let wx = g.sub(self.sliding[0], self.z_rate[0]);
+        let wy = g.sub(self.sliding[1], self.z_rate[1]);
+        let wx2 = g.mul(wx, wx);
+        let wy2 = g.mul(wy, wy);
+        let w2 = g.add(wx2, wy2);
+        let w = g.sqrt(w2);
+        let zero = g.constant(0.0);
+        g.select(self.normal_force, w, zero)
+    }
 }
 
 impl Forces {
@@ -50,15 +78,20 @@ impl Forces {
             n_d: 0,
             state_rates: Vec::new(),
             element_wrench: Vec::new(),
+            contact_points: Vec::new(),
         };
         let model = cx.model;
         for el in &model.elements {
+            let mut points = Vec::new();
             let wrench = match &el.kind {
                 ElementKind::Spring(s) => fs.spring(cx, bodies, s),
-                ElementKind::PointPlane(c) => fs.point_plane(cx, layout, bodies, &el.name, c),
+                ElementKind::PointPlane(c) => {
+                    fs.point_plane(cx, layout, bodies, &el.name, c, &mut points)
+                }
                 ElementKind::Generic(gen) => fs.generic(cx, bodies, &el.name, gen)?,
             };
             fs.element_wrench.push(wrench);
+            fs.contact_points.push(points);
         }
         Ok(fs)
     }
@@ -182,6 +215,7 @@ impl Forces {
         bodies: &[BodyKin],
         name: &str,
         c: &PointPlane,
+        points: &mut Vec<PointSlip>,
     ) -> (V3, V3) {
         let plane = frame(cx, bodies, c.plane);
         let n = vec3::column(&plane.axes, 2);
@@ -259,6 +293,11 @@ impl Forces {
             let f = vec3::add(&mut cx.g, f, f2);
             self.state_rates.push((z1, out[3]));
             self.state_rates.push((z2, out[4]));
+            points.push(PointSlip {
+                normal_force: out[0],
+                sliding: [s1, s2],
+                z_rate: [out[3], out[4]],
+            });
             let (fb, mb) = self.apply_pair(cx, bodies, plane.body, pf.body, pf.origin, f, zero);
             total_f = vec3::add(&mut cx.g, total_f, fb);
             total_m = vec3::add(&mut cx.g, total_m, mb);
@@ -339,6 +378,7 @@ pub(crate) fn outputs(
     let mut exprs = Vec::new();
     for o in &model.outputs {
         let wrench = &forces.element_wrench;
+        let points = &forces.contact_points;
         let mut resolve = |g: &mut crate::expr::Graph, e: &Expr| -> Option<ExprId> {
             match e {
                 Expr::Coord(b, c) => {
@@ -371,6 +411,16 @@ pub(crate) fn outputs(
                 Expr::ElementForce(el, k) => {
                     let (f, m) = wrench[*el];
                     Some(if *k < 3 { f[*k] } else { m[*k - 3] })
+                }
+                // The DSL offers `slip` only on contacts, which have points.
+                Expr::ContactSlip(el) => {
+                    let speeds: Vec<ExprId> = points[*el].iter().map(|p| p.speed(g)).collect();
+                    Some(
+                        speeds
+                            .into_iter()
+                            .reduce(|a, b| g.max(a, b))
+                            .unwrap_or_else(|| g.constant(f64::NAN)),
+                    )
                 }
                 _ => None,
             }

@@ -185,6 +185,13 @@ fn write_timeseries(out: &OutputDir, r: &RigResult) -> Result<(), CliError> {
             values,
         });
     }
+    for (name, values) in &r.wedge_slip {
+        columns.push(Column {
+            name,
+            unit: "m/s",
+            values,
+        });
+    }
     out.write_csv("timeseries.csv", &columns)?;
     Ok(())
 }
