@@ -434,12 +434,30 @@ impl RigResult {
     }
 }
 
-/// Solver settings of the rig: error 1e-6 relative, 1e-9 absolute (metres,
-/// m/s, bristle deformations of micrometres), steps up to 1 ms as in the source.
+/// Solver settings of the rig: absolute error tolerances per kind of state,
+/// no relative one (the wedges' coordinates are measured from the rail top,
+/// so a relative tolerance would loosen with their height): positions
+/// 0.1 um and angles 0.1 urad (contact penetrations are about 20 um),
+/// velocities 10 um/s and 10 urad/s (the drive peaks at 172 mm/s), friction
+/// deformations 10 nm (0.1 % of their 10 um stick deformation); steps up to
+/// 1 ms as in the source. Against a run a hundred times tighter, the last
+/// cycle's force differs by 0.03 to 0.07 % of its range (RMS) at the three
+/// contact stiffnesses of the study, a tenth of the 58 vs 165.8 MN/m
+/// difference the study measures (test
+/// `rig_tolerances_reproduce_a_tight_reference`).
 pub fn solver_options() -> ParkOptions {
+    let atol = WedgeRig::STATE_NAMES
+        .iter()
+        .map(|name| match name.rsplit('.').next() {
+            Some("zx" | "zy") => 1e-8,
+            Some("vx" | "vy" | "vz" | "wx" | "wy" | "wz") => 1e-5,
+            _ => 1e-7,
+        })
+        .collect();
     ParkOptions {
-        rtol: 1e-6,
-        atol: 1e-9,
+        rtol: 0.0,
+        atol: 1e-7,
+        atol_per_state: Some(atol),
         h_max: 1e-3,
         ..ParkOptions::default()
     }

@@ -78,7 +78,11 @@ fn vertical_empty_rig_is_a_friction_damper_of_the_hand_calculated_size() {
 /// Stick and slip of the column contacts (A) on the vertical run. Mid-stroke
 /// each wedge rides with the bolster (its slope contacts slide at about
 /// 1 mm/s, a hundredth of the drive speed), so the column slip speed is the
-/// bolster's speed. At a reversal the column friction must swing from
+/// bolster's speed, to 8 %: on the downward branch the slope contacts
+/// alternate between stick and slip (about 200 Hz at 58 MN/m), and the
+/// wedge's vertical speed ripples about the bolster's. Measured: up to 5.8 %
+/// at the rig's tolerances (steps of 0.36 ms; samples come from the
+/// solver's interpolant), 3 % at tolerances a hundred times tighter. At a reversal the column friction must swing from
 /// +mu N_A to -mu N_A before the wedge slides back: it sticks while the
 /// bolster takes up that force change elastically, at most twice the
 /// stick deformation at the column (2 x 10 um) plus the slope contacts'
@@ -103,13 +107,15 @@ fn column_contacts_stick_at_the_reversals_and_slide_with_the_bolster_in_between(
         .collect();
     assert!(reversals.len() >= 3, "reversals at {reversals:?}");
     let mut stuck_share = Vec::new();
+    let mut worst: f64 = 0.0;
     for wedge in rig::WEDGES {
         let name = format!("{wedge}.column_slip");
         let (_, slip) = r.wedge_slip.iter().find(|(n, _)| *n == name).expect(&name);
         let slip = &slip[first..];
         for i in (0..t.len()).filter(|&i| v[i].abs() > 0.5 * peak) {
+            worst = worst.max((slip[i] / v[i].abs() - 1.0).abs());
             assert!(
-                (slip[i] / v[i].abs() - 1.0).abs() < 0.03,
+                (slip[i] / v[i].abs() - 1.0).abs() < 0.08,
                 "{name}: slip {} m/s at bolster speed {} m/s, t = {}",
                 slip[i],
                 v[i],
@@ -131,7 +137,45 @@ fn column_contacts_stick_at_the_reversals_and_slide_with_the_bolster_in_between(
         }
         stuck_share.push(slip.iter().filter(|&&s| s == 0.0).count() as f64 / slip.len() as f64);
     }
-    eprintln!("share of the last two cycles the columns stick: {stuck_share:?}");
+    eprintln!(
+        "share of the last two cycles the columns stick: {stuck_share:?}; mid-stroke slip vs bolster speed: {:.1} % at worst",
+        100.0 * worst
+    );
+}
+
+/// The rig's tolerances (`rig::solver_options`) against a run with a
+/// relative tolerance of 1e-8 and absolute ones of 1e-11: the last cycle's
+/// force to 0.2 % of its range (RMS), the energy per cycle to 0.5 %.
+/// Measured: 0.05 % and 0.07 %.
+#[test]
+fn rig_tolerances_reproduce_a_tight_reference() {
+    let case = RigCase::new(Direction::Vertical, Load::Empty);
+    let tight = runtime::solver::ParkOptions {
+        rtol: 1e-8,
+        atol: 1e-11,
+        h_max: 1e-3,
+        ..Default::default()
+    };
+    let reference = rig::run_with(&case, &tight, |_| {}).expect("the tight run");
+    let r = rig::run(&case, |_| {}).expect("the rig runs");
+    let (f, g) = (
+        &r.force()[r.last_cycle()],
+        &reference.force()[reference.last_cycle()],
+    );
+    assert_eq!(f.len(), g.len());
+    let rms = (f.iter().zip(g).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / f.len() as f64).sqrt()
+        / reference.summary.force_range;
+    let energy =
+        r.summary.dissipated_energy_per_cycle / reference.summary.dissipated_energy_per_cycle - 1.0;
+    eprintln!(
+        "against the tight run: force {:.3} % of range (RMS), energy {:+.3} %; {} steps against {}",
+        100.0 * rms,
+        100.0 * energy,
+        r.summary.solver.steps,
+        reference.summary.solver.steps
+    );
+    assert!(rms < 2e-3, "force differs by {rms} of the range (RMS)");
+    assert!(energy.abs() < 5e-3, "energy per cycle differs by {energy}");
 }
 
 /// The interpreter with the parameters of `rig`.
