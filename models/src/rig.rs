@@ -133,6 +133,11 @@ model! {
         output slope_fx = slope.fx;
         output slope_fz = slope.fz;
         output wall_fy = wall_plus.fy + wall_minus.fy;
+        // Slip speed of each contact group, the fastest of its loaded
+        // points: 0 while they all stick.
+        output column_slip = column.slip;
+        output slope_slip = slope.slip;
+        output wall_slip = max(wall_plus.slip, wall_minus.slip);
     }
     instance wedge_left_front = wedge(left, front);
     instance wedge_left_rear = wedge(left, rear);
@@ -165,6 +170,9 @@ pub enum Load {
     /// Static spring deflection raised to 30 mm (SPEC section 4).
     Loaded,
 }
+
+/// Each wedge's slip outputs: contact groups A (column), B (slope), C (walls).
+pub const SLIP_GROUPS: [&str; 3] = ["column_slip", "slope_slip", "wall_slip"];
 
 /// Masses and stiffnesses the static preload follows from (SPEC Tables 2.1, 2.2).
 const BOLSTER_MASS: f64 = 596.0;
@@ -398,6 +406,9 @@ pub struct RigResult {
     pub lateral_force: Vec<f64>,
     /// Each wedge's contact forces (on the wedge, ground axes), N.
     pub wedge_forces: Vec<(String, Vec<f64>)>,
+    /// Slip speed of each wedge's contact groups (`column_slip` A,
+    /// `slope_slip` B, `wall_slip` C), m/s: 0 while the group sticks.
+    pub wedge_slip: Vec<(String, Vec<f64>)>,
     pub summary: RigSummary,
 }
 
@@ -423,12 +434,30 @@ impl RigResult {
     }
 }
 
-/// Solver settings of the rig: error 1e-6 relative, 1e-9 absolute (metres,
-/// m/s, bristle deformations of micrometres), steps up to 1 ms as in the source.
+/// Solver settings of the rig: absolute error tolerances per kind of state,
+/// no relative one (the wedges' coordinates are measured from the rail top,
+/// so a relative tolerance would loosen with their height): positions
+/// 0.1 um and angles 0.1 urad (contact penetrations are about 20 um),
+/// velocities 10 um/s and 10 urad/s (the drive peaks at 172 mm/s), friction
+/// deformations 10 nm (0.1 % of their 10 um stick deformation); steps up to
+/// 1 ms as in the source. Against a run a hundred times tighter, the last
+/// cycle's force differs by 0.03 to 0.07 % of its range (RMS) at the three
+/// contact stiffnesses of the study, a tenth of the 58 vs 165.8 MN/m
+/// difference the study measures (test
+/// `rig_tolerances_reproduce_a_tight_reference`).
 pub fn solver_options() -> ParkOptions {
+    let atol = WedgeRig::STATE_NAMES
+        .iter()
+        .map(|name| match name.rsplit('.').next() {
+            Some("zx" | "zy") => 1e-8,
+            Some("vx" | "vy" | "vz" | "wx" | "wy" | "wz") => 1e-5,
+            _ => 1e-7,
+        })
+        .collect();
     ParkOptions {
-        rtol: 1e-6,
-        atol: 1e-9,
+        rtol: 0.0,
+        atol: 1e-7,
+        atol_per_state: Some(atol),
         h_max: 1e-3,
         ..ParkOptions::default()
     }
@@ -470,10 +499,15 @@ pub fn run_with(
         displacement.iter_mut().for_each(|z| *z -= z0);
     }
     let mut wedge_forces = Vec::new();
+    let mut wedge_slip = Vec::new();
     for wedge in WEDGES {
         for field in ["column_fx", "column_fz", "slope_fx", "slope_fz", "wall_fy"] {
             let name = format!("{wedge}.{field}");
             wedge_forces.push((name.clone(), column(&name)?));
+        }
+        for field in SLIP_GROUPS {
+            let name = format!("{wedge}.{field}");
+            wedge_slip.push((name.clone(), column(&name)?));
         }
     }
     let mut result = RigResult {
@@ -484,6 +518,7 @@ pub fn run_with(
         vertical_force: column("bolster_fz")?,
         lateral_force: column("bolster_fy")?,
         wedge_forces,
+        wedge_slip,
         summary: RigSummary {
             dissipated_energy_per_cycle: 0.0,
             force_min: 0.0,
