@@ -1,0 +1,64 @@
+//! The empty wagon's rhs and Jacobian, generated code against the
+//! interpreter running the same programs (the baseline, measured in the same
+//! run), at a running state: settled at 23 m/s, the leading wheelset pushed
+//! 3 mm aside and run for 0.05 s.
+
+use models::wagon::{FreightWagon, Wagon};
+use runtime::interp::InterpretedModel;
+use runtime::solver::{Park, Recorder};
+use runtime::System;
+use std::sync::OnceLock;
+
+fn main() {
+    divan::main();
+}
+
+/// The running state (computed once).
+fn state() -> &'static Vec<f64> {
+    static STATE: OnceLock<Vec<f64>> = OnceLock::new();
+    STATE.get_or_init(|| {
+        let mut wagon = Wagon::at_speed(23.0);
+        let (mut y, _) = wagon.settle(0.05, &mut Recorder::none()).expect("settles");
+        let i = Wagon::state_index("front.wheelset_front.y").expect("leading wheelset");
+        y[i] += 3e-3;
+        Park::new(Wagon::solver_options())
+            .integrate(&mut wagon, 0.05, 0.1, &mut y, &mut Recorder::none())
+            .expect("runs");
+        y
+    })
+}
+
+fn interpreted() -> InterpretedModel {
+    let mut model =
+        InterpretedModel::new(codegen::compile_source(Wagon::SOURCE).expect("the wagon compiles"));
+    model.set_param("speed", 23.0).expect("the wagon has a speed");
+    model
+}
+
+#[divan::bench]
+fn rhs_compiled(bencher: divan::Bencher) {
+    let (mut wagon, y) = (Wagon::at_speed(23.0), state());
+    let mut dy = vec![0.0; y.len()];
+    bencher.bench_local(|| wagon.rhs(0.1, divan::black_box(y), &mut dy));
+}
+
+#[divan::bench]
+fn rhs_interpreted(bencher: divan::Bencher) {
+    let (mut wagon, y) = (interpreted(), state());
+    let mut dy = vec![0.0; y.len()];
+    bencher.bench_local(|| wagon.rhs(0.1, divan::black_box(y), &mut dy));
+}
+
+#[divan::bench]
+fn jacobian_compiled(bencher: divan::Bencher) {
+    let (mut wagon, y) = (Wagon::at_speed(23.0), state());
+    let mut values = vec![0.0; wagon.jacobian_pattern().nnz()];
+    bencher.bench_local(|| wagon.jacobian(0.1, divan::black_box(y), &mut values));
+}
+
+#[divan::bench]
+fn jacobian_interpreted(bencher: divan::Bencher) {
+    let (mut wagon, y) = (interpreted(), state());
+    let mut values = vec![0.0; wagon.jacobian_pattern().nnz()];
+    bencher.bench_local(|| wagon.jacobian(0.1, divan::black_box(y), &mut values));
+}
