@@ -37,18 +37,20 @@ pub const RECORD_INTERVAL: f64 = 1e-3;
 /// source attributes to car-body hunting (SPEC section 6), below the ~7 mm of
 /// the wheelsets' limit cycle held by the flange.
 pub const HUNTING_AMPLITUDE: f64 = 3e-3;
-/// Hunting also needs the motion not to decay: the amplitude of the last
-/// second at least this share of the window's. A limit cycle keeps its
-/// amplitude (ratio 1, growth above 1); a decaying response loses more than
-/// 20 % over the window's 4 s once its damping ratio exceeds
-/// ln(1.25) / (2 pi f 4 s), 0.004 at 2 Hz: near-neutral motions pass,
-/// damped ones do not.
+/// Hunting also needs the motion not to decay: the window's amplitude at
+/// least this share of the amplitude over the window before it (the run's
+/// 5 to 10 s of 15 s). A limit cycle keeps its amplitude (ratio 1, growth
+/// above 1), also when it beats with a period under the window's 5 s; a
+/// decaying response loses more than 20 % from one window to the next once
+/// its damping ratio exceeds ln(1.25) / (2 pi f 5 s), 0.0036 at 2 Hz:
+/// near-neutral motions pass, damped ones do not. Runs too short for two
+/// windows compare the window's last second with the whole window instead.
 pub const SUSTAINED_RATIO: f64 = 0.8;
-/// The criterion in words, for summary.json. Runs shorter than 2 s leave
-/// the last second most of the window, so the decay test cannot see a decay.
-pub const HUNTING_CRITERION: &str = "amplitude over the window >= 3 mm and amplitude over \
-     the last 1 s >= 0.8 x the window's (a sustained or growing oscillation); runs shorter \
-     than 2 s cannot show a decay";
+/// The criterion in words, for summary.json.
+pub const HUNTING_CRITERION: &str = "amplitude over the window (the last 5 s) >= 3 mm and \
+     >= 0.8 x the amplitude over the 5 s before it (a sustained, beating or growing \
+     oscillation); runs under 10 s compare the last 1 s with the window instead, and runs \
+     shorter than 2 s cannot show a decay";
 
 /// Below this amplitude the zero crossings are those of integration noise:
 /// ten times the solver's 1 um tolerance on positions
@@ -62,6 +64,10 @@ pub struct Analysis {
     pub amplitude_m: f64,
     /// The same over the window's last second [m].
     pub last_second_amplitude_m: f64,
+    /// The same over the window before the window, when the run is long
+    /// enough for it [m].
+    #[serde(default)]
+    pub previous_window_amplitude_m: Option<f64>,
     /// [`HUNTING_CRITERION`].
     pub hunting: bool,
     /// From the zero crossings of the displacement about its window mean;
@@ -115,12 +121,21 @@ pub fn analyse(time: &[f64], lateral: &[f64], velocity: &[f64], flange: FlangeOn
     let window = &lateral[from..];
     let amplitude_m = amplitude(window);
     let last_second_amplitude_m = amplitude(&lateral[last..]);
+    let start = time.first().copied().unwrap_or(end);
+    let previous_window_amplitude_m = (start <= end - 2.0 * AMPLITUDE_WINDOW).then(|| {
+        let before = time.partition_point(|&t| t < end - 2.0 * AMPLITUDE_WINDOW);
+        amplitude(&lateral[before..from])
+    });
+    let sustained = match previous_window_amplitude_m {
+        Some(previous) => amplitude_m >= SUSTAINED_RATIO * previous,
+        None => last_second_amplitude_m >= SUSTAINED_RATIO * amplitude_m,
+    };
     let in_flange = window.iter().filter(|&&y| flange.in_contact(y)).count();
     Analysis {
         amplitude_m,
         last_second_amplitude_m,
-        hunting: amplitude_m >= HUNTING_AMPLITUDE
-            && last_second_amplitude_m >= SUSTAINED_RATIO * amplitude_m,
+        previous_window_amplitude_m,
+        hunting: amplitude_m >= HUNTING_AMPLITUDE && sustained,
         frequency_hz: (amplitude_m >= NOISE_AMPLITUDE)
             .then(|| zero_crossing_frequency(&time[from..], window))
             .flatten(),
@@ -318,6 +333,32 @@ mod tests {
         assert!(a.amplitude_m <= envelope(10.0), "{a:?}");
         assert!(a.amplitude_m >= envelope(10.0 + 1.0 / 2.3), "{a:?}");
         assert_eq!(a.flange_contact_share, 0.0);
+    }
+
+    #[test]
+    fn a_beating_limit_cycle_hunts_even_when_the_last_second_is_in_a_trough() {
+        // Two sines of 2 mm at 2.2 and 2.5 Hz (the second 0.9 rad ahead): a
+        // 3.33 s beat between 0 and 4 mm, sustained. At 14-15 s it is near a
+        // trough (1.6 mm against the window's 4 mm): the last second alone
+        // would call it decaying.
+        let t: Vec<f64> = (0..=15_000).map(|i| i as f64 * 1e-3).collect();
+        let w = |f: f64| 2.0 * PI * f;
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 2e-3 * ((w(2.2) * t).sin() + (w(2.5) * t + 0.9).sin()))
+            .collect();
+        let v: Vec<f64> = t
+            .iter()
+            .map(|t| 2e-3 * (w(2.2) * (w(2.2) * t).cos() + w(2.5) * (w(2.5) * t + 0.9).cos()))
+            .collect();
+        let a = analyse(&t, &y, &v, ONSET);
+        assert!(
+            a.last_second_amplitude_m < SUSTAINED_RATIO * a.amplitude_m,
+            "{a:?}"
+        );
+        assert!(a.hunting, "{a:?}");
+        let previous = a.previous_window_amplitude_m.unwrap();
+        assert!((a.amplitude_m / previous - 1.0).abs() < 0.05, "{a:?}");
     }
 
     #[test]

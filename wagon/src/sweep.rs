@@ -386,6 +386,7 @@ mod tests {
             analysis: Analysis {
                 amplitude_m: 0.0,
                 last_second_amplitude_m: 0.0,
+                previous_window_amplitude_m: None,
                 hunting,
                 frequency_hz: None,
                 peak_lateral_velocity_m_per_s: 0.0,
