@@ -31,7 +31,9 @@ fn state() -> &'static Vec<f64> {
 fn interpreted() -> InterpretedModel {
     let mut model =
         InterpretedModel::new(codegen::compile_source(Wagon::SOURCE).expect("the wagon compiles"));
-    model.set_param("speed", 23.0).expect("the wagon has a speed");
+    model
+        .set_param("speed", 23.0)
+        .expect("the wagon has a speed");
     model
 }
 
