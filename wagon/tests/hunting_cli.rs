@@ -179,55 +179,63 @@ fn a_sweep_resumes_refuses_other_settings_and_its_shards_merge_to_the_same_table
 fn bad_inputs_are_refused_with_a_message() {
     let out = scratch("bad");
     let out_s = out.to_str().unwrap();
-    assert_refused(
-        &wagon(&["sweep", "--speeds", "24..19:1", "--out", out_s]),
-        "write the smaller first (19..24:1)",
-    );
-    assert_refused(
-        &wagon(&["sweep", "--shard", "3/2", "--out", out_s]),
-        "write i/N with 0 <= i < N",
-    );
-    assert_refused(
-        &wagon(&["sweep", "--disturbances", "1..30:1", "--out", out_s]),
-        "within +-20 mm",
-    );
-    assert_refused(
-        &wagon(&["sweep", "--merge", "/nonexistent/shard", "--out", out_s]),
-        "is not a sweep folder",
-    );
-    assert_refused(&wagon(&["sweep", "--jobs", "0", "--out", out_s]), "--jobs");
-    assert_refused(
-        &wagon(&["hunting", "--model", "tank-wagon", "--out", out_s]),
-        "unknown model 'tank-wagon'",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--sample", "2.5ms", "--out", out_s]),
-        "multiple of 1 ms",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--speed", "0.5m/s", "--out", out_s]),
-        "at least 1 m/s",
-    );
-    assert_refused(
-        &wagon(&["critical-speed", "--end-speed", "30m/s", "--out", out_s]),
-        "below the start speed",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--set", "bowl_friction=0.3", "--out", out_s]),
-        "the model has no parameter bowl_friction; it has car_body_mass",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--set", "pedestal_clearance_x=2", "--out", out_s]),
-        "2 has no unit; give it in m",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--set", "speed=3m/s", "--out", out_s]),
-        "speed is set by the case",
-    );
-    assert_refused(
-        &wagon(&["hunting", "--set", "axle_box_friction", "--out", out_s]),
-        "expected NAME=VALUE",
-    );
+    // Each command line (without --out) and a part of the message it must give.
+    let refused: &[(&[&str], &str)] = &[
+        (
+            &["sweep", "--speeds", "24..19:1"],
+            "write the smaller first (19..24:1)",
+        ),
+        (&["sweep", "--shard", "3/2"], "write i/N with 0 <= i < N"),
+        (&["sweep", "--disturbances", "1..30:1"], "within +-20 mm"),
+        (
+            &["sweep", "--merge", "/nonexistent/shard"],
+            "is not a sweep folder",
+        ),
+        (&["sweep", "--jobs", "0"], "--jobs"),
+        (
+            &["hunting", "--model", "tank-wagon"],
+            "unknown model 'tank-wagon'",
+        ),
+        (&["hunting", "--sample", "2.5ms"], "multiple of 1 ms"),
+        (&["hunting", "--speed", "0.5m/s"], "at least 1 m/s"),
+        (
+            &["critical-speed", "--end-speed", "30m/s"],
+            "below the start speed",
+        ),
+        (
+            &["hunting", "--set", "bowl_friction=0.3"],
+            "the model has no parameter bowl_friction; it has car_body_mass",
+        ),
+        (
+            &["hunting", "--set", "pedestal_clearance_x=2"],
+            "2 has no unit; give it in m",
+        ),
+        (
+            &["hunting", "--set", "speed=3m/s"],
+            "speed is set by the case",
+        ),
+        (
+            &["hunting", "--set", "axle_box_friction"],
+            "expected NAME=VALUE",
+        ),
+        (
+            &["sweep", "--set", "pedestal_clearance_y=5"],
+            "5 has no unit; give it in m",
+        ),
+        (
+            &["critical-speed", "--set", "bowl_friction=0.3"],
+            "the model has no parameter bowl_friction",
+        ),
+        (
+            &["compare", "--models", "empty,loaded", "--set", "speed=3m/s"],
+            "speed is set by the case",
+        ),
+    ];
+    for (args, expected) in refused {
+        let mut line = args.to_vec();
+        line.extend(["--out", out_s]);
+        assert_refused(&wagon(&line), expected);
+    }
     // Nothing was started: no folder for the refused runs (the bad-input
     // checks come before any output).
     assert!(!out.exists());
