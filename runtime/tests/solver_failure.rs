@@ -228,6 +228,20 @@ fn bad_input_is_reported_not_panicked() {
         },
         "fixed_step",
     );
+    bad(
+        ParkOptions {
+            newton_tol: 0.0,
+            ..ParkOptions::default()
+        },
+        "newton_tol",
+    );
+    bad(
+        ParkOptions {
+            refactor_drift: f64::NAN,
+            ..ParkOptions::default()
+        },
+        "refactor_drift",
+    );
 }
 
 fn sys_copy() -> Linear {

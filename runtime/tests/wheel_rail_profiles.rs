@@ -123,6 +123,20 @@ fn uic60_head_width() {
     assert!((width - 0.072).abs() < 0.1e-3, "width {width}");
 }
 
+/// The value-only evaluation (the contact search's coarse scan) is the full
+/// evaluation's value to the bit, and both end at the profile's ends.
+#[test]
+fn value_alone_equals_the_full_evaluation() {
+    let r = uic60().sampled;
+    let mut u = r.start() - 1e-3;
+    while u < r.end() + 1e-3 {
+        assert_eq!(r.value(u), r.eval(u).map(|p| p.value), "at u = {u}");
+        u += 0.37e-4;
+    }
+    assert!(r.value(r.start() - 1e-9).is_none() && r.value(r.end() + 1e-9).is_none());
+    assert!(r.value(r.end()).is_some());
+}
+
 /// EN 15302 reference wheel A (two-column text) has a flange on the negative side.
 #[test]
 fn two_column_import() {

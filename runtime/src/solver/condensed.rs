@@ -40,7 +40,6 @@ pub(crate) const MAX_BLOCK: usize = 12;
 struct EarlierEntry {
     /// position in `CondensedLu::values`
     value: usize,
-    state: usize,
     block: usize,
     /// the state's row within its block
     row: usize,
@@ -56,6 +55,9 @@ struct EliminatedRow {
     /// (value position, column within the block's rows of `Y`)
     kept: Vec<(usize, usize)>,
     earlier: Vec<EarlierEntry>,
+    /// The `earlier` entries as (value position, state) in
+    /// `CondensedLu::solve_entries`, for the solve.
+    solve: std::ops::Range<usize>,
 }
 
 /// One diagonal block of `M_EE`: its rows, its LU and its rows of `Y`.
@@ -78,8 +80,11 @@ struct KeptRow {
     state: usize,
     /// (value position, index in the column-major `S`)
     kept: Vec<(usize, usize)>,
-    /// (value position, eliminated state, its block, its row there)
-    eliminated: Vec<(usize, usize, usize, usize)>,
+    /// (value position, its block, its row there)
+    eliminated: Vec<(usize, usize, usize)>,
+    /// The `eliminated` entries as (value position, state) in
+    /// `CondensedLu::solve_entries`, for the solve.
+    solve: std::ops::Range<usize>,
 }
 
 pub(crate) struct CondensedLu {
@@ -88,6 +93,9 @@ pub(crate) struct CondensedLu {
     /// Eliminated blocks in solve order (each depends only on earlier ones).
     blocks: Vec<Block>,
     values: Vec<f64>,
+    /// (value position, state) of the off-block entries the solve sums,
+    /// compact and in the order it reads them.
+    solve_entries: Vec<SolveEntry>,
     /// Jacobian position (CSC order) -> position in `values` (`M` by rows).
     jac_to_row: Vec<usize>,
     diag: Vec<usize>,
@@ -134,6 +142,7 @@ impl CondensedLu {
         let value_at = |i: usize, e: usize| row_ptr[i] + e;
         let components = strongly_connected(&rows, &kept_mask);
         let mut block_of = vec![(usize::MAX, 0); n];
+        let mut solve_entries: Vec<SolveEntry> = Vec::new();
         let mut blocks: Vec<Block> = Vec::with_capacity(components.len());
         for states in components {
             let b = blocks.len();
@@ -164,6 +173,7 @@ impl CondensedLu {
                         own: Vec::new(),
                         kept: Vec::new(),
                         earlier: Vec::new(),
+                        solve: 0..0,
                     };
                     for (e, &j) in rows[i].iter().enumerate() {
                         let value = value_at(i, e);
@@ -175,7 +185,6 @@ impl CondensedLu {
                             let (block, r) = block_of[j];
                             row.earlier.push(EarlierEntry {
                                 value,
-                                state: j,
                                 block,
                                 row: r,
                                 map: maps.len(),
@@ -183,6 +192,15 @@ impl CondensedLu {
                             maps.extend(blocks[block].y_cols.iter().map(|&a| local(a)));
                         }
                     }
+                    let start = solve_entries.len();
+                    solve_entries.extend(
+                        rows[i]
+                            .iter()
+                            .enumerate()
+                            .filter(|&(_, &j)| !kept_mask[j] && block_of[j].0 != b)
+                            .map(|(e, &j)| SolveEntry::new(value_at(i, e), j)),
+                    );
+                    row.solve = start..solve_entries.len();
                     row
                 })
                 .collect();
@@ -204,15 +222,19 @@ impl CondensedLu {
                     state: i,
                     kept: Vec::new(),
                     eliminated: Vec::new(),
+                    solve: 0..0,
                 };
+                let start = solve_entries.len();
                 for (e, &j) in rows[i].iter().enumerate() {
                     if kept_mask[j] {
                         row.kept.push((value_at(i, e), kept_pos[j] * m + a));
                     } else {
                         let (block, r) = block_of[j];
-                        row.eliminated.push((value_at(i, e), j, block, r));
+                        row.eliminated.push((value_at(i, e), block, r));
+                        solve_entries.push(SolveEntry::new(value_at(i, e), j));
                     }
                 }
+                row.solve = start..solve_entries.len();
                 row
             })
             .collect();
@@ -235,6 +257,7 @@ impl CondensedLu {
             kept,
             blocks,
             values: vec![0.0; row_ptr[n]],
+            solve_entries,
             jac_to_row,
             diag,
             schur: vec![0.0; m * m],
@@ -297,7 +320,7 @@ impl CondensedLu {
             for &(k, at) in &row.kept {
                 self.schur[at] += values[k];
             }
-            for &(k, _, b, r) in &row.eliminated {
+            for &(k, b, r) in &row.eliminated {
                 let block = &self.blocks[b];
                 let w = block.y_cols.len();
                 let v = values[k];
@@ -327,18 +350,13 @@ impl CondensedLu {
     /// Solve `M x = rhs` in place with the last factorisation.
     pub(crate) fn solve(&mut self, rhs: &mut [f64]) {
         debug_assert_eq!(rhs.len(), self.n);
-        let (values, y) = (&self.values, &mut self.work);
+        let (values, y, entries) = (&self.values, &mut self.work, &self.solve_entries);
         // y_E = M_EE^-1 b_E, block by block
         for block in &self.blocks {
             let s = block.rows.len();
             let mut local = [0.0; MAX_BLOCK];
             for (l, row) in block.rows.iter().enumerate() {
-                local[l] = rhs[row.state]
-                    - row
-                        .earlier
-                        .iter()
-                        .map(|e| values[e.value] * y[e.state])
-                        .sum::<f64>();
+                local[l] = rhs[row.state] - sparse_dot(values, y, &entries[row.solve.clone()]);
             }
             small_solve_rows(&block.lu, &block.perm, s, &mut local[..s], 1);
             for (l, row) in block.rows.iter().enumerate() {
@@ -348,12 +366,7 @@ impl CondensedLu {
         // x_R = S^-1 (b_R - M_RE y)
         let m = self.kept.len();
         for (a, row) in self.kept.iter().enumerate() {
-            self.kept_work[a] = rhs[row.state]
-                - row
-                    .eliminated
-                    .iter()
-                    .map(|&(k, j, _, _)| values[k] * y[j])
-                    .sum::<f64>();
+            self.kept_work[a] = rhs[row.state] - sparse_dot(values, y, &entries[row.solve.clone()]);
         }
         let stack = MemStack::new(&mut self.mem);
         let lu = MatRef::from_column_major_slice(&self.schur, m, m);
@@ -370,11 +383,7 @@ impl CondensedLu {
         for block in &self.blocks {
             let w = block.y_cols.len();
             for (l, row) in block.rows.iter().enumerate() {
-                let dot: f64 = block.y[l * w..(l + 1) * w]
-                    .iter()
-                    .zip(&block.y_cols)
-                    .map(|(v, &a)| v * self.kept_work[a])
-                    .sum();
+                let dot = gather_dot(&block.y[l * w..(l + 1) * w], &block.y_cols, &self.kept_work);
                 rhs[row.state] = y[row.state] - dot;
             }
         }
@@ -382,6 +391,59 @@ impl CondensedLu {
             rhs[row.state] = self.kept_work[a];
         }
     }
+}
+
+/// An off-block entry of `M` read by the solve: its value position and its
+/// column's state, as `u32`s (half the memory traffic of `usize`s).
+#[derive(Clone, Copy)]
+struct SolveEntry {
+    value: u32,
+    state: u32,
+}
+
+impl SolveEntry {
+    fn new(value: usize, state: usize) -> Self {
+        let narrow = |v: usize| u32::try_from(v).expect("Newton matrix beyond 4e9 entries");
+        Self {
+            value: narrow(value),
+            state: narrow(state),
+        }
+    }
+}
+
+/// `sum values[e.value] * x[e.state]` over `entries`, with four partial sums
+/// (one running sum is a chain of dependent additions).
+#[inline]
+fn sparse_dot(values: &[f64], x: &[f64], entries: &[SolveEntry]) -> f64 {
+    let mut acc = [0.0; 4];
+    let chunks = entries.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (a, e) in acc.iter_mut().zip(c) {
+            *a += values[e.value as usize] * x[e.state as usize];
+        }
+    }
+    for (a, e) in acc.iter_mut().zip(rest) {
+        *a += values[e.value as usize] * x[e.state as usize];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// `sum row[k] * x[cols[k]]`, with four partial sums.
+#[inline]
+fn gather_dot(row: &[f64], cols: &[usize], x: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (row_chunks, col_chunks) = (row.chunks_exact(4), cols.chunks_exact(4));
+    let (row_rest, col_rest) = (row_chunks.remainder(), col_chunks.remainder());
+    for (r, c) in row_chunks.zip(col_chunks) {
+        for k in 0..4 {
+            acc[k] += r[k] * x[c[k]];
+        }
+    }
+    for (a, (r, &c)) in acc.iter_mut().zip(row_rest.iter().zip(col_rest)) {
+        *a += r * x[c];
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// Kept states: break every strongly connected component of the eliminated

@@ -38,6 +38,16 @@ pub struct ParkOptions {
     /// Jacobians and factorisations are dear (the wagon: 2.6x less CPU;
     /// `solver/park.rs`, `NEWTON_CAP`).
     pub nonsmooth: bool,
+    /// Newton's remaining error at which the corrector is accepted, in
+    /// units of the error tolerance (the default 0.1 is CVODE's coefficient
+    /// for BDF: Hindmarsh et al., ACM TOMS 31(3), 2005, section 2.1).
+    /// Larger values end Newton sooner; worth it where most steps take one
+    /// iteration and the local error is far below the tolerance.
+    pub newton_tol: f64,
+    /// Refactor `I - c J` when `|c / c_M - 1|` exceeds this (`c_M`: the `c`
+    /// of the last factorisation). The stale `c` leaves the contraction
+    /// factor `|1 - c / c_M|` on the stiffest modes, so at most 0.5 or so.
+    pub refactor_drift: f64,
 }
 
 impl Default for ParkOptions {
@@ -54,6 +64,8 @@ impl Default for ParkOptions {
             dense_max_states: super::linalg::IterationMatrix::DENSE_MAX,
             condense: true,
             nonsmooth: false,
+            newton_tol: 0.1,
+            refactor_drift: 0.2,
         }
     }
 }
@@ -72,6 +84,18 @@ impl ParkOptions {
             return Err(format!(
                 "ParkOptions::rtol must be finite and >= 0, got {}",
                 self.rtol
+            ));
+        }
+        if !(self.newton_tol > 0.0 && self.newton_tol <= 1.0) {
+            return Err(format!(
+                "ParkOptions::newton_tol must be in (0, 1] (a fraction of the error tolerance), got {}",
+                self.newton_tol
+            ));
+        }
+        if !(self.refactor_drift > 0.0 && self.refactor_drift < 1.0) {
+            return Err(format!(
+                "ParkOptions::refactor_drift must be in (0, 1), got {}",
+                self.refactor_drift
             ));
         }
         match &self.atol_per_state {

@@ -4,7 +4,7 @@
 //! [`super::formula`]) by a simplified Newton iteration with the matrix
 //! `M = I - c_M J`. The Jacobian and the factorisation are kept across steps:
 //! `M` is refactored only when `c` has drifted from `c_M` by more than
-//! [`REFACTOR_DRIFT`] or the Jacobian was re-evaluated; `J` is re-evaluated
+//! [`ParkOptions::refactor_drift`] or the Jacobian was re-evaluated; `J` is re-evaluated
 //! when Newton converges slowly or fails. A stale `c` leaves the iteration
 //! error factor `c lambda (1 - r) / (1 - c_M lambda)` (`r = c / c_M`) on an
 //! eigenvalue `lambda` of `J`: near 0 on slow modes, `|1 - r|` on stiff ones.
@@ -14,21 +14,16 @@
 //! Convergence test after Hairer and Wanner, Solving ODEs II (2nd ed.,
 //! section IV.8): the rate `theta` of successive corrections predicts the
 //! remaining error `theta / (1 - theta) |dx|`, which must be below
-//! [`NEWTON_TOL`] in the tolerance-weighted norm.
+//! [`ParkOptions::newton_tol`] in the tolerance-weighted norm (default 0.1,
+//! CVODE's coefficient for BDF, at the top of Hairer and Wanner's range
+//! 0.01..0.1; on the wagon it took a third fewer steps than 0.03 for the
+//! same response, and 0.3 less CPU again: `models::wagon`).
 
 use super::formula::{lagrange_weights, Formula, MAX_STEP_RATIO};
 use super::linalg::IterationMatrix;
 use super::{ParkOptions, Recorder, SolveError, SolveStats, StateReport, StopReason, Stopped};
 use crate::system::System;
 
-/// Refactor `I - c J` when `|c / c_M - 1|` exceeds this.
-const REFACTOR_DRIFT: f64 = 0.2;
-/// Newton's remaining error, in units of the error tolerance: 0.1, CVODE's
-/// coefficient for BDF (Hindmarsh et al., ACM TOMS 31(3), 2005, section
-/// 2.1), at the top of Hairer and Wanner's range 0.01..0.1. On the wagon it
-/// takes a third fewer steps than 0.03 for the same response (to 0.05 %
-/// of the hunting amplitude) since most steps there are ended by Newton.
-const NEWTON_TOL: f64 = 0.1;
 /// A contraction rate above this marks the Jacobian as stale.
 const SLOW_RATE: f64 = 0.3;
 /// Newton iterations per attempt with error control; more at a fixed step.
@@ -418,7 +413,7 @@ impl<'o> Run<'o> {
         }
         let refactor = match self.c_factored {
             None => true,
-            Some(cm) => (c / cm - 1.0).abs() > REFACTOR_DRIFT,
+            Some(cm) => (c / cm - 1.0).abs() > self.opts.refactor_drift,
         };
         if refactor {
             self.stats.factorizations += 1;
@@ -479,7 +474,7 @@ impl<'o> Run<'o> {
             if k > 0 {
                 let theta = size / prev;
                 let remaining = (max_iters - 1 - k) as i32;
-                if theta >= 0.9 || theta.powi(remaining) / (1.0 - theta) * size > NEWTON_TOL {
+                if theta >= 0.9 || theta.powi(remaining) / (1.0 - theta) * size > self.opts.newton_tol {
                     for i in 0..self.n {
                         self.blame[i] = (self.dx[i] * self.weights[i]).abs();
                     }
@@ -490,7 +485,7 @@ impl<'o> Run<'o> {
             for i in 0..self.n {
                 self.x[i] += self.dx[i];
             }
-            if eta * size <= NEWTON_TOL || size == 0.0 {
+            if eta * size <= self.opts.newton_tol || size == 0.0 {
                 self.eta = eta;
                 return Ok(k + 1);
             }

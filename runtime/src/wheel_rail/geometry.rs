@@ -451,8 +451,8 @@ impl ContactGeometry {
         let zeta = -(self.layout.wheel_radius + f);
         let lateral = at.lateral + eta * at.cos - zeta * at.sin;
         let height = at.axle_height + eta * at.sin + zeta * at.cos;
-        match self.rail.eval(lateral - at.rail_lateral) {
-            Some(r) => height - r.value - at.rail_vertical,
+        match self.rail.value(lateral - at.rail_lateral) {
+            Some(r) => height - r - at.rail_vertical,
             None => f64::INFINITY,
         }
     }

@@ -122,26 +122,50 @@ impl SampledProfile {
         self.nodes.iter().map(|n| n[0])
     }
 
-    /// Value, slope and second derivative at `u`, or `None` outside the profile.
+    /// Node interval and position in it of `u`, or `None` outside the profile.
     #[inline]
-    pub fn eval(&self, u: f64) -> Option<ProfilePoint> {
+    fn locate(&self, u: f64) -> Option<(usize, f64)> {
         let x = (u - self.start) * self.inverse_step;
         let last = self.nodes.len() - 1;
         if !(x >= 0.0 && x <= last as f64) {
             return None;
         }
         let i = (x as usize).min(last - 1);
-        let t = x - i as f64;
+        Some((i, x - i as f64))
+    }
+
+    /// Cubic Hermite value on interval `i` at `t` (shared by [`Self::eval`]
+    /// and [`Self::value`], so the two agree to the bit).
+    #[inline]
+    fn hermite_value(&self, i: usize, t: f64) -> f64 {
+        let h = self.step;
+        let (p, q) = (self.nodes[i], self.nodes[i + 1]);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        (2.0 * t3 - 3.0 * t2 + 1.0) * p[0]
+            + (t3 - 2.0 * t2 + t) * (p[1] * h)
+            + (-2.0 * t3 + 3.0 * t2) * q[0]
+            + (t3 - t2) * (q[1] * h)
+    }
+
+    /// Value alone at `u`, or `None` outside the profile: for scans that
+    /// need no derivatives.
+    #[inline]
+    pub fn value(&self, u: f64) -> Option<f64> {
+        let (i, t) = self.locate(u)?;
+        Some(self.hermite_value(i, t))
+    }
+
+    /// Value, slope and second derivative at `u`, or `None` outside the profile.
+    #[inline]
+    pub fn eval(&self, u: f64) -> Option<ProfilePoint> {
+        let (i, t) = self.locate(u)?;
         let h = self.step;
         let (p, q) = (self.nodes[i], self.nodes[i + 1]);
         let (v0, v1) = (p[0], q[0]);
         let (s0, s1) = (p[1] * h, q[1] * h);
         let t2 = t * t;
-        let t3 = t2 * t;
-        let value = (2.0 * t3 - 3.0 * t2 + 1.0) * v0
-            + (t3 - 2.0 * t2 + t) * s0
-            + (-2.0 * t3 + 3.0 * t2) * v1
-            + (t3 - t2) * s1;
+        let value = self.hermite_value(i, t);
         let slope = ((6.0 * t2 - 6.0 * t) * v0
             + (3.0 * t2 - 4.0 * t + 1.0) * s0
             + (-6.0 * t2 + 6.0 * t) * v1
