@@ -738,10 +738,10 @@ pub trait FreightWagon: System + Sized {
     /// centre, by about the linear tolerances, as a metre's lever does on the
     /// other bodies. Checked against
     /// settings ten to a hundred times tighter (rtol 1e-5, atol 1e-8 on
-    /// everything): the leading wheelset's lateral motion after a 5 mm
-    /// irregularity at 23 m/s agrees to 0.01 mm over the first 0.6 s, and
-    /// the 3 s case's amplitude and peak lateral velocity to the digits
-    /// shown (6.35 mm, 152 mm/s), at a fifth of the wall time.
+    /// everything, Newton's defaults): 0.5 s after the leading wheelset is
+    /// pushed 5 mm aside at 23 m/s its lateral motion agrees to 0.004 mm
+    /// (5 864 steps against 1.33 million), and the 3 s case's amplitude and
+    /// peak lateral velocity agree to the digits shown (6.33 mm, 143 mm/s).
     fn solver_options() -> ParkOptions {
         let atol = Self::state_names()
             .iter()
@@ -768,13 +768,13 @@ pub trait FreightWagon: System + Sized {
             nonsmooth: true,
             // Most steps end after one Newton iteration with a local error
             // under a tenth of the tolerance, their length set by Newton
-            // failing where a friction point starts to slip: stop Newton at
-            // 0.3 of the tolerance and keep a factorisation over a 50 %
-            // change of the step. Measured with the wedges' angular
-            // tolerances above on 3 s of the main job: 7.4 s -> 4.8 s CPU
-            // (factorisations 6 180 -> 2 190), amplitude and peak lateral
-            // velocity unchanged (6.333 mm, 143 mm/s).
-            newton_tol: 0.3,
+            // failing where a friction point starts to slip: keep a
+            // factorisation over a 50 % change of the step. With the
+            // wedges' angular tolerances above, 3 s of the main job took
+            // 7.4 s -> 6.2 s CPU (factorisations 6 180 -> 2 290), the
+            // response unchanged. (Stopping Newton at 0.3 of the tolerance,
+            // `newton_tol`, saved another 8 % but moved a 5 mm push's
+            // response by 0.15 mm in 0.5 s against tight settings.)
             refactor_drift: 0.5,
             ..ParkOptions::default()
         }

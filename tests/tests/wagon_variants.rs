@@ -155,7 +155,9 @@ fn generated_code_summaries() {
 
 /// A short hunting response, rounded: 0.5 s at 23 m/s after the leading
 /// wheelset is pushed 5 mm aside, its lateral position every 50 ms (0.01 mm)
-/// and the axle loads at the end (0.1 kN).
+/// and the axle loads averaged over the last 0.1 s (0.1 kN: the loads at
+/// one instant ride on the wheels' contact vibration and moved by up to
+/// 70 kN with the solver's step sequence).
 struct ShortResponse;
 impl WagonVisitor for ShortResponse {
     type Output = String;
@@ -164,18 +166,21 @@ impl WagonVisitor for ShortResponse {
         let (mut y, _) = wagon.settle(0.1, &mut Recorder::none()).expect("settles");
         let i = W::state_index("front.wheelset_front.y").expect("leading wheelset");
         y[i] += 5e-3;
-        let mut rec = Recorder::every(0.05);
+        let mut rec = Recorder::every(1e-3);
         Park::new(W::solver_options())
             .integrate(&mut wagon, 0.1, 0.6, &mut y, &mut rec)
             .expect("runs");
         let lateral = rec.output("lead_lateral").expect("output");
         let mut s = format!("model {name}: leading wheelset lateral [mm] every 50 ms\n");
-        for v in lateral {
+        for v in lateral.iter().step_by(50) {
             s += &format!("{:.2}\n", v * 1e3);
         }
-        s += "axle loads at 0.6 s [kN]:";
+        s += "axle loads, mean over 0.5-0.6 s [kN]:";
+        let window = rec.times().iter().filter(|&&t| t >= 0.5 - 1e-9).count();
         for n in AXLE_LOADS {
-            s += &format!(" {:.1}", output(&mut wagon, 0.6, &y, n) * 1e-3);
+            let load = rec.output(n).expect("axle load output");
+            let mean = load[load.len() - window..].iter().sum::<f64>() / window as f64;
+            s += &format!(" {:.1}", mean * 1e-3);
         }
         s + "\n"
     }

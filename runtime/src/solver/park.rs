@@ -17,7 +17,8 @@
 //! [`ParkOptions::newton_tol`] in the tolerance-weighted norm (default 0.1,
 //! CVODE's coefficient for BDF, at the top of Hairer and Wanner's range
 //! 0.01..0.1; on the wagon it took a third fewer steps than 0.03 for the
-//! same response, and 0.3 less CPU again: `models::wagon`).
+//! same response; 0.3 saved another 8 % there but moved a response by 3 %
+//! against tight settings: `models::wagon`).
 
 use super::formula::{lagrange_weights, Formula, MAX_STEP_RATIO};
 use super::linalg::IterationMatrix;

@@ -185,8 +185,13 @@ impl Wrench {
 pub type WrenchJacobian = [[f64; 12]; 6];
 
 /// Finite-difference steps of the pose columns: positions [m], angles [rad].
-const STEP_POSITION: f64 = 1e-7;
-const STEP_ANGLE: f64 = 1e-7;
+/// FASTSIM's cells and the Hertz patch make the wrench piecewise smooth on a
+/// scale of a fraction of a micrometre: at a running state of the wagon a
+/// kink 0.1 um away put a central difference over +-0.1 um a third off the
+/// derivative (-66 against -98 1/s2 in d wy_pert / d y), where +-10 nm
+/// agrees to 0.3 %; round-off at 10 nm is still below 1e-8 of the entries.
+const STEP_POSITION: f64 = 1e-8;
+const STEP_ANGLE: f64 = 1e-8;
 
 /// The wheel/rail contact of one wheelset.
 #[derive(Clone, Debug)]
