@@ -790,8 +790,7 @@ const WEDGE_LEVER: f64 = 0.1;
 fn is_wedge_rotation(name: &str) -> bool {
     let mut parts = name.rsplit('.');
     let coordinate = parts.next().unwrap_or(name);
-    parts.next() == Some("wedge")
-        && matches!(coordinate, "rx" | "ry" | "rz" | "wx" | "wy" | "wz")
+    parts.next() == Some("wedge") && matches!(coordinate, "rx" | "ry" | "rz" | "wx" | "wy" | "wz")
 }
 
 /// Nest damping while settling: about critical for the bounce of half the

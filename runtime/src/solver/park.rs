@@ -475,7 +475,9 @@ impl<'o> Run<'o> {
             if k > 0 {
                 let theta = size / prev;
                 let remaining = (max_iters - 1 - k) as i32;
-                if theta >= 0.9 || theta.powi(remaining) / (1.0 - theta) * size > self.opts.newton_tol {
+                if theta >= 0.9
+                    || theta.powi(remaining) / (1.0 - theta) * size > self.opts.newton_tol
+                {
                     for i in 0..self.n {
                         self.blame[i] = (self.dx[i] * self.weights[i]).abs();
                     }
