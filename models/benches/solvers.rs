@@ -168,7 +168,7 @@ fn rig_run(kc: f64) -> Run {
         t0: 0.0,
         t_end: DRIVE_START + case.duration,
         sample: rig::sample_interval(case.frequency),
-        output: "bolster_fz",
+        output: "bolster_contact_fz",
     }
 }
 

@@ -147,10 +147,15 @@ model! {
     output bolster_z = bolster.z;
     output bolster_vy = bolster.vy;
     output bolster_vz = bolster.vz;
-    // Force on the bolster: the nests push it directly; a contact's force is
-    // reported on the wedge, so the bolster feels its opposite.
-    output bolster_fz = sum(nest_*.fz) - sum(wedge_*.slope.fz) - sum(wedge_*.wall_*.fz);
-    output bolster_fy = sum(nest_*.fy) - sum(wedge_*.slope.fy) - sum(wedge_*.wall_*.fy);
+    // Contact force on the bolster, the force the source plots (its Figure
+    // 2.6: "Lateral Contact Force on Bolster"): the wedges' slope and wall
+    // contacts. A contact's force is reported on the wedge, so the bolster
+    // feels its opposite. The nests push the bolster directly; their force
+    // is reported apart (with the contacts' it is what the drive carries).
+    output bolster_contact_fz = -sum(wedge_*.slope.fz) - sum(wedge_*.wall_*.fz);
+    output bolster_contact_fy = -sum(wedge_*.slope.fy) - sum(wedge_*.wall_*.fy);
+    output bolster_nest_fz = sum(nest_*.fz);
+    output bolster_nest_fy = sum(nest_*.fy);
 }
 
 /// Which way the bolster is driven.
@@ -377,14 +382,16 @@ impl std::error::Error for RigError {}
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RigSummary {
     /// Energy the drive puts into the rig over the last full cycle,
-    /// -integral of F v dt (F the force on the bolster along the drive), J.
+    /// -integral of F v dt (F the contact force on the bolster along the
+    /// drive; the nests, being elastic, give back over a cycle what they
+    /// take), J.
     pub dissipated_energy_per_cycle: f64,
-    /// Smallest and largest force on the bolster along the drive in that cycle, N.
+    /// Smallest and largest contact force on the bolster along the drive in that cycle, N.
     pub force_min: f64,
     pub force_max: f64,
     /// force_max - force_min, N.
     pub force_range: f64,
-    /// The bolster's lateral force range in that cycle (a check of the lateral case), N.
+    /// The bolster's lateral contact force range in that cycle (a check of the lateral case), N.
     pub lateral_force_min: f64,
     pub lateral_force_max: f64,
     /// Solver work, whole run.
@@ -401,9 +408,13 @@ pub struct RigResult {
     pub time: Vec<f64>,
     pub displacement: Vec<f64>,
     pub velocity: Vec<f64>,
-    /// Vertical and lateral force on the bolster (nests and wedge contacts), N.
+    /// Vertical and lateral contact force on the bolster (the wedges'
+    /// slope and wall contacts), N.
     pub vertical_force: Vec<f64>,
     pub lateral_force: Vec<f64>,
+    /// Vertical and lateral force of the two nests on the bolster, N.
+    pub vertical_nest_force: Vec<f64>,
+    pub lateral_nest_force: Vec<f64>,
     /// Each wedge's contact forces (on the wedge, ground axes), N.
     pub wedge_forces: Vec<(String, Vec<f64>)>,
     /// Slip speed of each wedge's contact groups (`column_slip` A,
@@ -413,7 +424,7 @@ pub struct RigResult {
 }
 
 impl RigResult {
-    /// The force on the bolster along the drive.
+    /// The contact force on the bolster along the drive.
     pub fn force(&self) -> &[f64] {
         match self.case.direction {
             Direction::Vertical => &self.vertical_force,
@@ -520,8 +531,10 @@ pub fn run_with(
         time: rec.times().to_vec(),
         displacement,
         velocity: column(v)?,
-        vertical_force: column("bolster_fz")?,
-        lateral_force: column("bolster_fy")?,
+        vertical_force: column("bolster_contact_fz")?,
+        lateral_force: column("bolster_contact_fy")?,
+        vertical_nest_force: column("bolster_nest_fz")?,
+        lateral_nest_force: column("bolster_nest_fy")?,
         wedge_forces,
         wedge_slip,
         summary: RigSummary {

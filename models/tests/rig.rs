@@ -9,20 +9,23 @@ use tests::{check_jacobian, max_difference, perturbed};
 
 const G: f64 = 9.81;
 
-/// Quasi-static force of the bolster on the rig, written out by hand: the
-/// nests, plus per wedge the force its spring S = K_w (d0 - z) minus its
-/// weight passes through the slope, raised or lowered by the column
-/// friction mu N_A (slope taken frictionless). Wedge equilibrium gives
+/// Quasi-static contact force of the wedges on the bolster, written out by
+/// hand: per wedge the force its spring S = K_w (d0 - z) minus its weight
+/// passes through the slope, raised or lowered by the column friction
+/// mu N_A (slope taken frictionless). Wedge equilibrium gives
 /// N_A = (S - m g) / (1 -+ mu) for the bolster moving down (up).
 /// Returns (force moving down, force moving up) at bolster displacement z.
 fn hand_force(z: f64, d0: f64) -> (f64, f64) {
-    let (k_nest, k_wedge, m_wedge, mu) = (2930e3, 585e3, 21.6, 0.30);
-    let nests = 2.0 * k_nest * (d0 - z);
+    let (k_wedge, m_wedge, mu) = (585e3, 21.6, 0.30);
     let pressing = k_wedge * (d0 - z) - m_wedge * G;
-    (
-        nests + 4.0 * pressing / (1.0 - mu),
-        nests + 4.0 * pressing / (1.0 + mu),
-    )
+    (4.0 * pressing / (1.0 - mu), 4.0 * pressing / (1.0 + mu))
+}
+
+/// -integral of F v dt over the last cycle for a force series `f`.
+fn cycle_energy(r: &rig::RigResult, f: &[f64]) -> f64 {
+    let power: Vec<f64> = f.iter().zip(&r.velocity).map(|(f, v)| f * v).collect();
+    let (a, b) = r.last_cycle_times();
+    -rig::cycle_integral(&r.time, &power, a, b)
 }
 
 #[test]
@@ -62,17 +65,85 @@ fn vertical_empty_rig_is_a_friction_damper_of_the_hand_calculated_size() {
         "energy per cycle {} J vs hand estimate {hand_energy} J",
         s.dissipated_energy_per_cycle
     );
-    // The mean force is the static load of the springs: car body share and
-    // bolster, less the four wedges' weight that their own springs carry
-    // (friction, larger going down, raises it by a few per cent).
+    // The mean of contact and nest force is the static load of the
+    // springs: car body share and bolster, less the four wedges' weight
+    // that their own springs carry (friction, larger going down, raises it
+    // by a few per cent).
     let cycle = r.last_cycle();
-    let f = &r.vertical_force[cycle];
-    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    let total: Vec<f64> = r
+        .vertical_force
+        .iter()
+        .zip(&r.vertical_nest_force)
+        .map(|(c, n)| c + n)
+        .collect();
+    let mean = total[cycle].iter().sum::<f64>() / r.last_cycle().len() as f64;
     let static_load = (596.0 + 0.5 * 12_400.0 - 4.0 * 21.6) * G;
     assert!(
         (mean / static_load - 1.0).abs() < 0.1,
         "mean force {mean} N vs static load {static_load} N"
     );
+    // The nests are elastic: over a cycle they return what they take, so
+    // the energy is the same with or without their force.
+    let with_nests = cycle_energy(&r, &total);
+    assert!(
+        (with_nests - s.dissipated_energy_per_cycle).abs() < 1e-3 * s.dissipated_energy_per_cycle,
+        "energy with the nests {with_nests} J vs {} J",
+        s.dissipated_energy_per_cycle
+    );
+}
+
+/// The lateral drive, 5 mm at 1 Hz, by hand: each wedge sticks on its
+/// column until the bolster has crossed its 1 mm pocket gap (the slope's
+/// friction, 0.12 x 6.4 kN, cannot drag it against the column's,
+/// 0.3 x 4.5 kN), then rides with the bolster, shearing its spring
+/// (479 kN/m) and sliding on the column at mu N_A with N_A = S - m g
+/// (frictionless statics of the 45 deg wedge). At the end of the stroke
+/// each wedge is 4 mm out: contact force 4 (479 kN/m x 4 mm + mu N_A),
+/// mu between mu_inf = 0.25 (sliding at up to 31 mm/s) and mu0 = 0.30.
+/// Energy: the column friction over 4 x 4 mm of sliding per wedge and cycle.
+#[test]
+fn lateral_rig_rides_the_wedges_on_their_columns_after_the_pocket_gap() {
+    for load in [Load::Empty, Load::Loaded] {
+        let case = RigCase::new(Direction::Lateral, load);
+        let r = rig::run(&case, |_| {}).expect("the rig runs");
+        let s = &r.summary;
+        let n_a = 585e3 * load.static_deflection() - 21.6 * G;
+        let stroke = case.amplitude - 1e-3;
+        let peak = |mu: f64| 4.0 * (479e3 * stroke + mu * n_a);
+        let energy = |mu: f64| 4.0 * mu * n_a * 4.0 * stroke;
+        let measured_peak = s.force_max.max(-s.force_min);
+        eprintln!(
+            "{load:?}: peak {:.2} kN (hand {:.2}..{:.2}), energy {:.1} J (hand {:.1}..{:.1})",
+            measured_peak / 1e3,
+            peak(0.25) / 1e3,
+            peak(0.30) / 1e3,
+            s.dissipated_energy_per_cycle,
+            energy(0.25),
+            energy(0.30)
+        );
+        assert!(
+            measured_peak > 0.95 * peak(0.25) && measured_peak < 1.05 * peak(0.30),
+            "{load:?}: lateral contact force peak {measured_peak} N"
+        );
+        assert!(
+            s.dissipated_energy_per_cycle > 0.9 * energy(0.25)
+                && s.dissipated_energy_per_cycle < 1.1 * energy(0.30),
+            "{load:?}: energy per cycle {} J",
+            s.dissipated_energy_per_cycle
+        );
+        let with_nests: Vec<f64> = r
+            .lateral_force
+            .iter()
+            .zip(&r.lateral_nest_force)
+            .map(|(c, n)| c + n)
+            .collect();
+        let e = cycle_energy(&r, &with_nests);
+        assert!(
+            (e - s.dissipated_energy_per_cycle).abs() < 1e-3 * s.dissipated_energy_per_cycle,
+            "{load:?}: energy with the nests {e} J vs {} J",
+            s.dissipated_energy_per_cycle
+        );
+    }
 }
 
 /// Stick and slip of the column contacts (A) on the vertical run. Mid-stroke

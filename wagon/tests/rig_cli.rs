@@ -47,7 +47,9 @@ fn rig_writes_timeseries_summary_and_plots() {
     for column in [
         "time [s]",
         "bolster lateral displacement [m]",
-        "bolster vertical force [N]",
+        "bolster vertical contact force [N]",
+        "bolster lateral contact force [N]",
+        "bolster lateral nest force [N]",
         "wedge_right_rear.wall_fy [N]",
         "wedge_left_front.column_slip [m/s]",
         "wedge_left_front.slope_slip [m/s]",

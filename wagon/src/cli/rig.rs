@@ -134,7 +134,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     plot_loops(&out, &case, &[(name.as_str(), &result)], "")?;
     let s = &result.summary;
     println!(
-        "{}: force {:.1} .. {:.1} kN, {:.1} J per cycle, {} steps (mean {:.3} ms), {:.2} s wall; results in {}",
+        "{}: contact force on the bolster {:.1} .. {:.1} kN, {:.1} J per cycle, {} steps (mean {:.3} ms), {:.2} s wall; results in {}",
         name,
         s.force_min / 1e3,
         s.force_max / 1e3,
@@ -168,14 +168,24 @@ fn write_timeseries(out: &OutputDir, r: &RigResult) -> Result<(), CliError> {
             values: &r.velocity,
         },
         Column {
-            name: "bolster vertical force",
+            name: "bolster vertical contact force",
             unit: "N",
             values: &r.vertical_force,
         },
         Column {
-            name: "bolster lateral force",
+            name: "bolster lateral contact force",
             unit: "N",
             values: &r.lateral_force,
+        },
+        Column {
+            name: "bolster vertical nest force",
+            unit: "N",
+            values: &r.vertical_nest_force,
+        },
+        Column {
+            name: "bolster lateral nest force",
+            unit: "N",
+            values: &r.lateral_nest_force,
         },
     ];
     for (name, values) in &r.wedge_forces {
@@ -214,7 +224,7 @@ fn plot_loops(
             (mm(&r.displacement), mm(&r.velocity), kn)
         })
         .collect();
-    let y_label = format!("{dir} force on the bolster [kN]");
+    let y_label = format!("{dir} contact force on the bolster [kN]");
     for (what, unit, file, pick) in [
         ("displacement", "mm", "force_displacement", 0usize),
         ("velocity", "mm/s", "force_velocity", 1),
@@ -228,7 +238,7 @@ fn plot_loops(
                 y: &s.2,
             })
             .collect();
-        let title = format!("Friction-wedge rig: {dir} force against {what} (last cycle)");
+        let title = format!("Friction-wedge rig: {dir} contact force against {what} (last cycle)");
         let x_label = format!("bolster {dir} {what} [{unit}]");
         plot::lines(
             &out.file(&format!("{file}{suffix}.png")),
@@ -258,8 +268,9 @@ const STUDY_ZETA: [f64; 2] = [0.01, 0.1];
 /// measure its ringing: 5 ms, half a period of the 100 Hz contact mode of
 /// the softest contact, so ringing at or above it is what remains.
 const RINGING_WINDOW: f64 = 5e-3;
-/// Bound of the lateral force: the source's "about +-30 kN", with 20 % for "about".
-const LATERAL_FORCE_BOUND: f64 = 36e3;
+/// Bound of the lateral contact force: the source's "about +-30 kN", the
+/// range of its Figure 2.6 axis, on which its loaded and empty loops lie.
+const LATERAL_FORCE_BOUND: f64 = 30e3;
 
 /// One case of the study as written to study.json.
 #[derive(Serialize)]
@@ -459,7 +470,7 @@ pub fn run_study(args: &StudyArgs) -> Result<(), CliError> {
         let s = &by_name(name).summary;
         let peak = s.force_min.abs().max(s.force_max.abs());
         checks.push(Check {
-            finding: "lateral force on the bolster within about +-30 kN at 5 mm / 1 Hz",
+            finding: "lateral contact force on the bolster within about +-30 kN at 5 mm / 1 Hz",
             passed: peak <= LATERAL_FORCE_BOUND,
             detail: format!(
                 "{name}: {:.1} .. {:.1} kN (bound {:.0} kN)",
