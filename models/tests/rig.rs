@@ -282,6 +282,58 @@ fn generated_rig_matches_interpreter() {
     }
 }
 
+/// The friction deformations settled inside Newton (`System::settle_local_states`)
+/// by the generated code and by the interpreter, at a running state with
+/// points sticking and sliding: the same deformations, and each solves its
+/// implicit step `z = psi + c dz/dt(z)` with `dz/dt` as the rhs evaluates it
+/// at the settled state (the settle's own law, checked through the model's).
+#[test]
+fn settled_deformations_match_the_interpreter_and_solve_the_step_equation() {
+    use runtime::System;
+    let case = RigCase::new(Direction::Vertical, Load::Empty);
+    let (mut sys, t, y) = running_state(&case);
+    let mut reference = interpreted(&sys);
+    // A step of 0.2 ms in Park's formula (c = 2 h / 3 at a constant step),
+    // from a history 1 um off the current deformations.
+    let c = 2.0 / 3.0 * 2e-4;
+    let psi = perturbed(&y, 1e-6, 7);
+    let (mut x_gen, mut x_int) = (y.clone(), y.clone());
+    assert!(sys.settle_local_states(t, c, &psi, &mut x_gen));
+    assert!(reference.settle_local_states(t, c, &psi, &mut x_int));
+    let deformations: Vec<usize> = WedgeRig::STATE_NAMES
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.ends_with(".zx") || n.ends_with(".zy"))
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(deformations.len(), 96, "two per contact point");
+    let mut f = vec![0.0; y.len()];
+    sys.rhs(t, &x_gen, &mut f);
+    let mut moved = 0;
+    for i in 0..y.len() {
+        let name = WedgeRig::STATE_NAMES[i];
+        if !deformations.contains(&i) {
+            assert_eq!(x_gen[i], y[i], "{name} is not a local state");
+            continue;
+        }
+        assert!(
+            (x_gen[i] - x_int[i]).abs() <= 1e-15,
+            "{name}: generated {} vs interpreter {}",
+            x_gen[i],
+            x_int[i]
+        );
+        let residual = x_gen[i] - psi[i] - c * f[i];
+        assert!(
+            residual.abs() < 1e-11,
+            "{name}: step residual {residual:e} m"
+        );
+        if (x_gen[i] - y[i]).abs() > 1e-9 {
+            moved += 1;
+        }
+    }
+    assert!(moved > 48, "only {moved} deformations moved");
+}
+
 /// The Jacobian against finite differences at a running state. The
 /// bristle states of sliding points sit exactly on their stick limit
 /// (|z| = z_max, where the slip blend has a kink), so central differences
