@@ -21,11 +21,32 @@ fn hand_force(z: f64, d0: f64) -> (f64, f64) {
     (4.0 * pressing / (1.0 - mu), 4.0 * pressing / (1.0 + mu))
 }
 
-/// -integral of F v dt over the last cycle for a force series `f`.
-fn cycle_energy(r: &rig::RigResult, f: &[f64]) -> f64 {
-    let power: Vec<f64> = f.iter().zip(&r.velocity).map(|(f, v)| f * v).collect();
+/// The force along the drive the bolster gets from contacts and nests.
+fn with_nests(r: &rig::RigResult) -> Vec<f64> {
+    let nest = match r.case.direction {
+        Direction::Vertical => &r.vertical_nest_force,
+        Direction::Lateral => &r.lateral_nest_force,
+    };
+    r.force().iter().zip(nest).map(|(c, n)| c + n).collect()
+}
+
+/// The nests are elastic: over a cycle they return what they take, so the
+/// energy per cycle (of the contact force) is the same with their force added.
+fn assert_nests_return_their_energy(r: &rig::RigResult) {
+    let power: Vec<f64> = with_nests(r)
+        .iter()
+        .zip(&r.velocity)
+        .map(|(f, v)| f * v)
+        .collect();
     let (a, b) = r.last_cycle_times();
-    -rig::cycle_integral(&r.time, &power, a, b)
+    let e = -rig::cycle_integral(&r.time, &power, a, b);
+    let expected = r.summary.dissipated_energy_per_cycle;
+    assert!(
+        (e - expected).abs() < 1e-3 * expected,
+        "{:?} {:?}: energy with the nests {e} J vs {expected} J",
+        r.case.direction,
+        r.case.load
+    );
 }
 
 #[test]
@@ -70,26 +91,14 @@ fn vertical_empty_rig_is_a_friction_damper_of_the_hand_calculated_size() {
     // that their own springs carry (friction, larger going down, raises it
     // by a few per cent).
     let cycle = r.last_cycle();
-    let total: Vec<f64> = r
-        .vertical_force
-        .iter()
-        .zip(&r.vertical_nest_force)
-        .map(|(c, n)| c + n)
-        .collect();
-    let mean = total[cycle].iter().sum::<f64>() / r.last_cycle().len() as f64;
+    let total = with_nests(&r);
+    let mean = total[cycle.clone()].iter().sum::<f64>() / cycle.len() as f64;
     let static_load = (596.0 + 0.5 * 12_400.0 - 4.0 * 21.6) * G;
     assert!(
         (mean / static_load - 1.0).abs() < 0.1,
         "mean force {mean} N vs static load {static_load} N"
     );
-    // The nests are elastic: over a cycle they return what they take, so
-    // the energy is the same with or without their force.
-    let with_nests = cycle_energy(&r, &total);
-    assert!(
-        (with_nests - s.dissipated_energy_per_cycle).abs() < 1e-3 * s.dissipated_energy_per_cycle,
-        "energy with the nests {with_nests} J vs {} J",
-        s.dissipated_energy_per_cycle
-    );
+    assert_nests_return_their_energy(&r);
 }
 
 /// The lateral drive, 5 mm at 1 Hz, by hand: each wedge sticks on its
@@ -131,18 +140,7 @@ fn lateral_rig_rides_the_wedges_on_their_columns_after_the_pocket_gap() {
             "{load:?}: energy per cycle {} J",
             s.dissipated_energy_per_cycle
         );
-        let with_nests: Vec<f64> = r
-            .lateral_force
-            .iter()
-            .zip(&r.lateral_nest_force)
-            .map(|(c, n)| c + n)
-            .collect();
-        let e = cycle_energy(&r, &with_nests);
-        assert!(
-            (e - s.dissipated_energy_per_cycle).abs() < 1e-3 * s.dissipated_energy_per_cycle,
-            "{load:?}: energy with the nests {e} J vs {} J",
-            s.dissipated_energy_per_cycle
-        );
+        assert_nests_return_their_energy(&r);
     }
 }
 
