@@ -3,8 +3,8 @@
 //!
 //! - the friction-wedge rig, vertical empty case (5 mm at 5.47 Hz,
 //!   zeta = 0.1) at each contact stiffness of the source's study, driven
-//!   for 1 s after the 0.05 s settling; compared: the bolster force over
-//!   the last drive cycle, sampled as the rig records it (every 0.2 ms);
+//!   for 1 s after the 0.05 s settling; compared: the contact force on the
+//!   bolster over the last drive cycle, sampled as the rig records it (every 0.2 ms);
 //!   diffsol with dense matrices (144 states);
 //! - the empty wagon at 23 m/s, settled, its leading wheelset pushed 5 mm
 //!   aside, for 0.2 s; compared: the leading wheelset's lateral motion,

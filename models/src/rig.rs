@@ -548,15 +548,18 @@ pub fn run_with(
             wall_time,
         },
     };
-    if let Some(i) = result
-        .vertical_force
-        .iter()
-        .chain(&result.lateral_force)
-        .position(|f| !f.is_finite())
-    {
-        return Err(RigError::Failed(format!(
-            "the bolster force is not finite at sample {i}"
-        )));
+    for (what, series) in [
+        ("vertical contact force", &result.vertical_force),
+        ("lateral contact force", &result.lateral_force),
+        ("vertical nest force", &result.vertical_nest_force),
+        ("lateral nest force", &result.lateral_nest_force),
+    ] {
+        if let Some(i) = series.iter().position(|f| !f.is_finite()) {
+            return Err(RigError::Failed(format!(
+                "the bolster's {what} is not finite at t = {} s (sample {i})",
+                result.time[i]
+            )));
+        }
     }
     let cycle = result.last_cycle();
     let power: Vec<f64> = result
