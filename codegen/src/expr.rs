@@ -493,6 +493,38 @@ impl Graph {
         self.intern(Node::Select { cond, a, b })
     }
 
+    /// `node` built again through the simplifying constructors (its
+    /// operands may have been replaced since it was first built).
+    pub fn rebuild(&mut self, node: Node) -> ExprId {
+        match node {
+            Node::Const(v) => self.constant(v),
+            Node::Input { arg, index } => self.input(arg as usize, index as usize),
+            Node::Unary(op, a) => match op {
+                Unary::Neg => self.neg(a),
+                Unary::Sqrt => self.sqrt(a),
+                Unary::Sin => self.sin(a),
+                Unary::Cos => self.cos(a),
+                Unary::Tan => self.tan(a),
+                Unary::Exp => self.exp(a),
+                Unary::Ln => self.ln(a),
+                Unary::Abs => self.abs(a),
+                Unary::Sign => self.sign(a),
+            },
+            Node::Binary(op, a, b) => match op {
+                Binary::Add => self.add(a, b),
+                Binary::Sub => self.sub(a, b),
+                Binary::Mul => self.mul(a, b),
+                Binary::Div => self.div(a, b),
+                Binary::Powf => self.powf(a, b),
+                Binary::Atan2 => self.atan2(a, b),
+                Binary::Min => self.min(a, b),
+                Binary::Max => self.max(a, b),
+            },
+            Node::Powi(a, n) => self.powi(a, n),
+            Node::Select { cond, a, b } => self.select(cond, a, b),
+        }
+    }
+
     /// Sum of `terms` (0 for none).
     pub fn sum(&mut self, terms: &[ExprId]) -> ExprId {
         let zero = self.constant(0.0);

@@ -235,6 +235,9 @@ pub struct Param {
     /// The value as written in the model (`58 MN/m`), for docs and `wagon models`.
     pub written: String,
     pub doc: String,
+    /// The interval a study may set it in (SI, both ends allowed), when the
+    /// model declares one (`in [low, high]`).
+    pub bounds: Option<(f64, f64)>,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]

@@ -7,6 +7,7 @@ pub mod dsl;
 pub mod emit;
 pub mod eval;
 pub mod expr;
+pub mod hoist;
 pub mod ir;
 pub mod mechanics;
 pub mod model_emit;

@@ -43,6 +43,18 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
         .collect();
     let param_names: Vec<&str> = m.params.iter().map(|p| p.name.as_str()).collect();
     let param_units: Vec<String> = m.params.iter().map(|p| p.dim.si_unit()).collect();
+    let ranges: Vec<TokenStream> = m
+        .params
+        .iter()
+        .map(|p| match p.bounds {
+            Some((lo, hi)) => {
+                let (lo, hi) = (Literal::f64_suffixed(lo), Literal::f64_suffixed(hi));
+                quote!(::std::option::Option::Some((#lo, #hi)))
+            }
+            None => quote!(::std::option::Option::None),
+        })
+        .collect();
+    let n_values = n_params + m.derived_params.n_outputs();
     let defaults: Vec<Literal> = m
         .params
         .iter()
@@ -55,6 +67,7 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
         ("jacobian", &m.jacobian),
         ("initial_state", &m.initial_state),
         ("outputs", &m.outputs),
+        ("derived_params", &m.derived_params),
     ];
     let scratch_len = progs
         .iter()
@@ -113,8 +126,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
     let settle = if m.laws.iter().any(|l| l.deformation_states.is_some()) {
         quote! {
             fn settle_local_states(&mut self, t: f64, c: f64, psi: &[f64], x: &mut [f64]) -> bool {
-                let p = self.params.to_array();
-                #module::law_inputs(&[t], x, &p, &[], &[], &mut self.law_inputs, &mut self.scratch);
+                self.refresh_parameter_values();
+                #module::law_inputs(&[t], x, &self.parameter_values, &[], &[], &mut self.law_inputs, &mut self.scratch);
                 ::runtime::laws::settle_friction(&self.laws, &self.law_inputs, c, psi, x);
                 true
             }
@@ -135,6 +148,9 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             law_outputs: ::std::vec::Vec<f64>,
             law_partials: ::std::vec::Vec<f64>,
             scratch: ::std::vec::Vec<f64>,
+            /// The programs' `p`: the parameters as last seen, then the
+            /// values derived from them alone.
+            parameter_values: ::std::vec::Vec<f64>,
         }
 
         #[doc = concat!("Run-time parameters of [`", stringify!(#name), "`], SI units.")]
@@ -154,21 +170,41 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             pub const NAMES: &'static [&'static str] = &[#(#param_names),*];
             /// SI unit of each parameter.
             pub const UNITS: &'static [&'static str] = &[#(#param_units),*];
+            /// The interval each parameter may be set in (SI, ends included),
+            /// where the model declares one.
+            pub const RANGES: &'static [::std::option::Option<(f64, f64)>] = &[#(#ranges),*];
 
             /// Values in declaration order.
             pub fn to_array(&self) -> [f64; #n_params] {
                 [#(self.#fields),*]
             }
 
-            /// Set a parameter by name (SI value).
+            /// Set a parameter by name (SI value): refused when the model has
+            /// no such parameter, the value is not finite or it lies outside
+            /// the parameter's declared range.
             pub fn set(&mut self, name: &str, value: f64) -> ::std::result::Result<(), ::std::string::String> {
-                match name {
-                    #( #param_names => { self.#fields = value; Ok(()) } )*
-                    _ => Err(format!(
+                let Some(i) = Self::NAMES.iter().position(|n| *n == name) else {
+                    return Err(format!(
                         "unknown parameter `{}` of {}; known: {}",
                         name, stringify!(#name), Self::NAMES.join(", ")
-                    )),
+                    ));
+                };
+                if !value.is_finite() {
+                    return Err(format!("parameter `{}` must be a finite number, found {}", name, value));
                 }
+                if let Some((lo, hi)) = Self::RANGES[i] {
+                    if !(lo..=hi).contains(&value) {
+                        return Err(format!(
+                            "parameter `{}` = {} {} lies outside its range [{}, {}] {}",
+                            name, value, Self::UNITS[i], lo, hi, Self::UNITS[i]
+                        ));
+                    }
+                }
+                match name {
+                    #( #param_names => self.#fields = value, )*
+                    _ => unreachable!("every name has a field"),
+                }
+                Ok(())
             }
 
             /// Get a parameter by name (SI value).
@@ -196,6 +232,7 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             /// Names and SI units of the run-time parameters.
             pub const PARAM_NAMES: &'static [&'static str] = #params_name::NAMES;
             pub const PARAM_UNITS: &'static [&'static str] = #params_name::UNITS;
+            pub const PARAM_RANGES: &'static [::std::option::Option<(f64, f64)>] = #params_name::RANGES;
             const COL_PTR: &'static [usize] = &[#(#col_ptr),*];
             const ROW_IDX: &'static [usize] = &[#(#row_idx),*];
 
@@ -216,6 +253,19 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
                     law_outputs: vec![0.0; #nw],
                     law_partials: vec![0.0; #nd],
                     scratch: vec![0.0; #scratch_len],
+                    // NaN never equals a parameter: the first call derives.
+                    parameter_values: vec![f64::NAN; #n_values],
+                }
+            }
+
+            /// Derives the parameter-only values again if a parameter changed
+            /// since the last call.
+            fn refresh_parameter_values(&mut self) {
+                let p = self.params.to_array();
+                if self.parameter_values[..#n_params] != p[..] {
+                    let (given, derived) = self.parameter_values.split_at_mut(#n_params);
+                    given.copy_from_slice(&p);
+                    #module::derived_params(&[0.0], &[], given, &[], &[], derived, &mut self.scratch);
                 }
             }
 
@@ -241,16 +291,20 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             }
 
             fn initial_state(&self, y0: &mut [f64]) {
-                let p = self.params.to_array();
+                let mut p = vec![0.0; #n_values];
                 let mut scratch = vec![0.0; #scratch_len];
+                let (given, derived) = p.split_at_mut(#n_params);
+                given.copy_from_slice(&self.params.to_array());
+                #module::derived_params(&[0.0], &[], given, &[], &[], derived, &mut scratch);
                 #module::initial_state(&[0.0], &[], &p, &[], &[], y0, &mut scratch);
             }
 
             fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-                let p = self.params.to_array();
-                #module::law_inputs(&[t], y, &p, &[], &[], &mut self.law_inputs, &mut self.scratch);
+                self.refresh_parameter_values();
+                let p = &self.parameter_values;
+                #module::law_inputs(&[t], y, p, &[], &[], &mut self.law_inputs, &mut self.scratch);
                 ::runtime::laws::evaluate(&self.laws, &self.law_inputs, &mut self.law_outputs, None);
-                #module::rhs(&[t], y, &p, &self.law_outputs, &[], dy, &mut self.scratch);
+                #module::rhs(&[t], y, p, &self.law_outputs, &[], dy, &mut self.scratch);
             }
 
             fn jacobian_pattern(&self) -> &::runtime::SparsityPattern {
@@ -258,12 +312,13 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             }
 
             fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
-                let p = self.params.to_array();
-                #module::law_inputs(&[t], y, &p, &[], &[], &mut self.law_inputs, &mut self.scratch);
+                self.refresh_parameter_values();
+                let p = &self.parameter_values;
+                #module::law_inputs(&[t], y, p, &[], &[], &mut self.law_inputs, &mut self.scratch);
                 ::runtime::laws::evaluate(
                     &self.laws, &self.law_inputs, &mut self.law_outputs, Some(&mut self.law_partials),
                 );
-                #module::jacobian(&[t], y, &p, &self.law_outputs, &self.law_partials, values, &mut self.scratch);
+                #module::jacobian(&[t], y, p, &self.law_outputs, &self.law_partials, values, &mut self.scratch);
             }
 
             #settle
@@ -273,10 +328,11 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             }
 
             fn outputs(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
-                let p = self.params.to_array();
-                #module::law_inputs(&[t], y, &p, &[], &[], &mut self.law_inputs, &mut self.scratch);
+                self.refresh_parameter_values();
+                let p = &self.parameter_values;
+                #module::law_inputs(&[t], y, p, &[], &[], &mut self.law_inputs, &mut self.scratch);
                 ::runtime::laws::evaluate(&self.laws, &self.law_inputs, &mut self.law_outputs, None);
-                #module::outputs(&[t], y, &p, &self.law_outputs, &[], out, &mut self.scratch);
+                #module::outputs(&[t], y, p, &self.law_outputs, &[], out, &mut self.scratch);
             }
         }
     }

@@ -343,3 +343,38 @@ case!(
     joint_field_of_the_other_kind,
     format!("{BASE}{ARM}output reach = hand.angle;")
 );
+
+// Parameter ranges (`in [low, high]`).
+#[test]
+fn a_parameter_range_is_kept_in_si() {
+    let tokens: proc_macro2::TokenStream = edit("zeta: 0.1 }", "zeta: 0.1 in [0, 0.5], angle: 45 deg in [30 deg, 60 deg] }")
+        .parse()
+        .expect("tokens");
+    let model = parse_model(tokens).expect("ranges parse");
+    let angle = &model.params[model.param_index("angle").unwrap()];
+    let (lo, hi) = angle.bounds.expect("a range");
+    assert!((lo - 30f64.to_radians()).abs() < 1e-15 && (hi - 60f64.to_radians()).abs() < 1e-15);
+    assert_eq!(angle.written, "45 deg", "the written default leaves the range out");
+    assert_eq!(model.params[model.param_index("zeta").unwrap()].bounds, Some((0.0, 0.5)));
+    assert_eq!(model.params[model.param_index("kc").unwrap()].bounds, None);
+}
+case!(
+    parameter_default_outside_its_range,
+    edit("kc: 58 MN/m,", "kc: 58 MN/m in [1 MN/m, 10 MN/m],")
+);
+case!(
+    parameter_range_in_the_wrong_unit,
+    edit("kc: 58 MN/m,", "kc: 58 MN/m in [1 MN/m, 100 mm],")
+);
+case!(
+    parameter_range_upside_down,
+    edit("kc: 58 MN/m,", "kc: 58 MN/m in [100 MN/m, 1 MN/m],")
+);
+case!(
+    parameter_range_not_constant,
+    edit("zeta: 0.1 }", "zeta: 0.1 in [0, kc / (1 MN/m)] }")
+);
+case!(
+    parameter_range_without_brackets,
+    edit("zeta: 0.1 }", "zeta: 0.1 in 0 .. 1 }")
+);

@@ -11,6 +11,9 @@ pub struct InterpretedModel {
     pub model: CompiledModel,
     /// Parameter values in declaration order (SI).
     pub params: Vec<f64>,
+    /// The programs' `p`: `params` as last seen, then the values derived
+    /// from them (`CompiledModel::parameter_values`).
+    values: Vec<f64>,
     pattern: SparsityPattern,
     u: Vec<f64>,
     w: Vec<f64>,
@@ -21,8 +24,9 @@ impl InterpretedModel {
     pub fn new(model: CompiledModel) -> Self {
         let n = model.state_names.len();
         let pattern = SparsityPattern::from_entries(n, model.pattern.iter().copied());
-        let params = model.params.iter().map(|p| p.default).collect();
+        let params: Vec<f64> = model.params.iter().map(|p| p.default).collect();
         Self {
+            values: model.parameter_values(&params),
             u: vec![0.0; model.n_law_inputs],
             w: vec![0.0; model.n_law_outputs],
             d: vec![0.0; model.n_law_partials],
@@ -47,13 +51,21 @@ impl InterpretedModel {
         Ok(())
     }
 
+    /// Derives the parameter-only values again if a parameter changed.
+    fn refresh(&mut self) {
+        if self.values[..self.params.len()] != self.params[..] {
+            self.values = self.model.parameter_values(&self.params);
+        }
+    }
+
     /// The law inputs `u` at `(t, y)`.
     fn law_inputs(&mut self, t: f64, y: &[f64]) {
+        self.refresh();
         run(
             &self.model.law_inputs,
             t,
             y,
-            &self.params,
+            &self.values,
             &[],
             &[],
             &mut self.u,
@@ -89,7 +101,7 @@ impl System for InterpretedModel {
             &self.model.initial_state,
             0.0,
             &[],
-            &self.params,
+            &self.model.parameter_values(&self.params),
             &[],
             &[],
             y0,
@@ -98,7 +110,7 @@ impl System for InterpretedModel {
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         self.laws(t, y, false);
-        run(&self.model.rhs, t, y, &self.params, &self.w, &[], dy);
+        run(&self.model.rhs, t, y, &self.values, &self.w, &[], dy);
     }
 
     fn jacobian_pattern(&self) -> &SparsityPattern {
@@ -111,7 +123,7 @@ impl System for InterpretedModel {
             &self.model.jacobian,
             t,
             y,
-            &self.params,
+            &self.values,
             &self.w,
             &self.d,
             values,
@@ -138,6 +150,6 @@ impl System for InterpretedModel {
 
     fn outputs(&mut self, t: f64, y: &[f64], out: &mut [f64]) {
         self.laws(t, y, false);
-        run(&self.model.outputs, t, y, &self.params, &self.w, &[], out);
+        run(&self.model.outputs, t, y, &self.values, &self.w, &[], out);
     }
 }

@@ -63,6 +63,18 @@ pub struct ParamDecl {
     pub value: Expr,
     /// The default as written (`58 MN/m`).
     pub written: String,
+    /// The values a study may give it, `in [low, high]` after the default.
+    pub bounds: Option<Bounds>,
+}
+
+/// A parameter's allowed interval as written (`in [30 deg, 60 deg]`).
+pub struct Bounds {
+    pub low: Expr,
+    pub high: Expr,
+    /// The whole `[low, high]`.
+    pub range: Range,
+    /// `[low, high]` as written.
+    pub written: String,
 }
 
 /// A number, an expression, or a tuple of them with an optional common unit.
@@ -470,17 +482,50 @@ fn parse_params(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
         let start = content.cursor();
         let value = parse_expr(&content)?;
         let written = tidy(tokens_between(start, content.cursor()));
+        let bounds = if content.peek(Token![in]) {
+            content.parse::<Token![in]>()?;
+            Some(parse_bounds(&content)?)
+        } else {
+            None
+        };
         params.push(ParamDecl {
             doc,
             name,
             value,
             written,
+            bounds,
         });
         if !content.is_empty() {
             content.parse::<Token![,]>()?;
         }
     }
     Ok(params)
+}
+
+/// `[low, high]` after a parameter's `in`.
+fn parse_bounds(input: ParseStream) -> syn::Result<Bounds> {
+    const FORM: &str = "a parameter's range is written `in [low, high]`, e.g. `wedge_angle: 45 deg in [30 deg, 60 deg]`";
+    if !input.peek(token::Bracket) {
+        return Err(input.error(FORM));
+    }
+    let start = input.cursor();
+    let content;
+    let brackets = bracketed!(content in input);
+    let low = parse_expr(&content)?;
+    if !content.peek(Token![,]) {
+        return Err(content.error(FORM));
+    }
+    content.parse::<Token![,]>()?;
+    let high = parse_expr(&content)?;
+    if !content.is_empty() {
+        return Err(content.error(FORM));
+    }
+    Ok(Bounds {
+        low,
+        high,
+        range: Range::of(brackets.span.open()).to(Range::of(brackets.span.close())),
+        written: tidy(tokens_between(start, input.cursor())),
+    })
 }
 
 fn tokens_between(start: Cursor, end: Cursor) -> TokenStream {
@@ -498,7 +543,11 @@ fn tokens_between(start: Cursor, end: Cursor) -> TokenStream {
 
 /// `58 MN / m` as printed by the token stream, back to `58 MN/m`.
 fn tidy(tokens: TokenStream) -> String {
-    tokens.to_string().replace(" / ", "/").replace(" ^ ", "^")
+    tokens
+        .to_string()
+        .replace(" / ", "/")
+        .replace(" ^ ", "^")
+        .replace(" ,", ",")
 }
 
 /// A field name followed by `:`, for the blocks of bodies and elements.

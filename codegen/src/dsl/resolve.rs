@@ -233,16 +233,71 @@ fn params(model: &ast::Model) -> syn::Result<Vec<ir::Param>> {
             )));
             continue;
         };
+        let dim = s.dim.unwrap_or(Dim::NONE);
+        let bounds = match &decl.bounds {
+            Some(b) => match errors.take(param_bounds(&lower, &name, default, s.dim, &decl.written, b)) {
+                Some(b) => Some(b),
+                None => continue,
+            },
+            None => None,
+        };
         params.push(ir::Param {
             name,
             default,
-            dim: s.dim.unwrap_or(Dim::NONE),
+            dim,
             written: decl.written.clone(),
             doc: decl.doc.clone(),
+            bounds,
         });
     }
     errors.finish()?;
     Ok(params)
+}
+
+/// A parameter's `in [low, high]`: constants of its default's dimension,
+/// low below high, the default between them.
+fn param_bounds(
+    lower: &Lowerer,
+    name: &str,
+    default: f64,
+    dim: Option<Dim>,
+    written: &str,
+    b: &ast::Bounds,
+) -> syn::Result<(f64, f64)> {
+    let mut ends = [0.0; 2];
+    for (end, e) in ends.iter_mut().zip([&b.low, &b.high]) {
+        let s = lower.scalar(e)?;
+        let Some(v) = s.expr.as_const() else {
+            return Err(s.range.error(format!(
+                "the range of `{name}` must be constants, e.g. `in [30 deg, 60 deg]`"
+            )));
+        };
+        // A bare 0 fits any dimension; otherwise the end's must be the default's.
+        if let (Some(d), Some(ed)) = (dim, s.dim) {
+            if d != ed {
+                return Err(s.range.error(format!(
+                    "the range of `{name}` must be in {} like its default, found {}",
+                    d.si_unit(),
+                    ed.si_unit()
+                )));
+            }
+        }
+        *end = v;
+    }
+    let [low, high] = ends;
+    if !(low < high) {
+        return Err(b.range.error(format!(
+            "the range of `{name}` must go from low to high, found {}",
+            b.written
+        )));
+    }
+    if !(low..=high).contains(&default) {
+        return Err(b.range.error(format!(
+            "the default of `{name}`, {written}, lies outside its range {}: change the default or widen the range",
+            b.written
+        )));
+    }
+    Ok((low, high))
 }
 
 fn scalar_value(lower: &Lowerer, v: &Value, q: Quantity) -> syn::Result<ir::Expr> {

@@ -25,7 +25,9 @@
 //! * `jacobian(t, y, p, w, d) -> values` in CSC order, by the chain rule
 //!   `df/dy + df/dw * d * du/dy`, all symbolic except the law partials.
 //!
-//! Program arguments are always, in order: `t` (length 1), `y`, `p`, `w`, `d`.
+//! Program arguments are always, in order: `t` (length 1), `y`, `p`, `w`, `d`;
+//! `p` holds the parameters and then the values derived from them alone
+//! (`derived_params`, see `crate::hoist`).
 
 mod elements;
 mod kinematics;
@@ -137,8 +139,25 @@ pub struct CompiledModel {
     pub output_names: Vec<String>,
     pub output_units: Vec<String>,
     pub outputs: Program,
+    /// The values derived from the parameters alone (`crate::hoist`), from
+    /// the parameters: every other program reads its `p` as the parameters
+    /// followed by these ([`CompiledModel::parameter_values`]).
+    pub derived_params: Program,
     /// Node count of the expression graph before scheduling.
     pub graph_nodes: usize,
+}
+
+impl CompiledModel {
+    /// The `p` argument of the programs: `params` (declaration order, SI)
+    /// followed by the values derived from them.
+    pub fn parameter_values(&self, params: &[f64]) -> Vec<f64> {
+        let mut values = params.to_vec();
+        let mut derived = vec![0.0; self.derived_params.n_outputs()];
+        self.derived_params
+            .eval(&[&[0.0], &[], params, &[], &[]], &mut derived);
+        values.extend(derived);
+        values
+    }
 }
 
 /// A model error found while compiling (the DSL reports spanned errors
@@ -311,6 +330,16 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     let (output_names, output_units, out_exprs) =
         elements::outputs(&mut cx, &layout, &bodies, &mut forces);
 
+    // Parameter-only subexpressions run once per parameter change.
+    let hoisted = crate::hoist::hoist(
+        &mut cx.g,
+        ARG_P,
+        model.params.len(),
+        &[&u_all, &f, &jac_exprs, &y0, &out_exprs],
+    );
+    let [u_all, f, jac_exprs, y0, out_exprs]: [Vec<ExprId>; 5] =
+        hoisted.roots.try_into().expect("five programs");
+
     let graph_nodes = cx.g.len();
     let g = &cx.g;
     Ok(CompiledModel {
@@ -331,6 +360,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         output_names,
         output_units,
         outputs: Program::compile(g, &out_exprs),
+        derived_params: Program::compile(g, &hoisted.derived),
         graph_nodes,
     })
 }
