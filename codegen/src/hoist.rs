@@ -90,7 +90,11 @@ pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]])
     }
     let roots = programs
         .iter()
-        .map(|r| r.iter().map(|e| map[e.index()].expect("roots are reached")).collect())
+        .map(|r| {
+            r.iter()
+                .map(|e| map[e.index()].expect("roots are reached"))
+                .collect()
+        })
         .collect();
     Hoisted { derived, roots }
 }
@@ -146,7 +150,11 @@ mod tests {
         let mut out = [0.0];
         rewritten.eval(&[&[], &[xv], &values], &mut out);
         let expected = 0.3f64.tan() * xv + (0.3 - 1.7) * xv * xv - 1.7;
-        assert!((out[0] - expected).abs() < 1e-15, "{} vs {expected}", out[0]);
+        assert!(
+            (out[0] - expected).abs() < 1e-15,
+            "{} vs {expected}",
+            out[0]
+        );
         constant.eval(&[&[], &[], &values], &mut out);
         assert_eq!(out[0], 0.3 / -1.7);
         // The hot program reads parameters and derived values, computes no

@@ -200,10 +200,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
                         ));
                     }
                 }
-                match name {
-                    #( #param_names => self.#fields = value, )*
-                    _ => unreachable!("every name has a field"),
-                }
+                let fields: [&mut f64; #n_params] = [#(&mut self.#fields),*];
+                *fields[i] = value;
                 Ok(())
             }
 

@@ -347,15 +347,24 @@ case!(
 // Parameter ranges (`in [low, high]`).
 #[test]
 fn a_parameter_range_is_kept_in_si() {
-    let tokens: proc_macro2::TokenStream = edit("zeta: 0.1 }", "zeta: 0.1 in [0, 0.5], angle: 45 deg in [30 deg, 60 deg] }")
-        .parse()
-        .expect("tokens");
+    let tokens: proc_macro2::TokenStream = edit(
+        "zeta: 0.1 }",
+        "zeta: 0.1 in [0, 0.5], angle: 45 deg in [30 deg, 60 deg] }",
+    )
+    .parse()
+    .expect("tokens");
     let model = parse_model(tokens).expect("ranges parse");
     let angle = &model.params[model.param_index("angle").unwrap()];
     let (lo, hi) = angle.bounds.expect("a range");
     assert!((lo - 30f64.to_radians()).abs() < 1e-15 && (hi - 60f64.to_radians()).abs() < 1e-15);
-    assert_eq!(angle.written, "45 deg", "the written default leaves the range out");
-    assert_eq!(model.params[model.param_index("zeta").unwrap()].bounds, Some((0.0, 0.5)));
+    assert_eq!(
+        angle.written, "45 deg",
+        "the written default leaves the range out"
+    );
+    assert_eq!(
+        model.params[model.param_index("zeta").unwrap()].bounds,
+        Some((0.0, 0.5))
+    );
     assert_eq!(model.params[model.param_index("kc").unwrap()].bounds, None);
 }
 case!(

@@ -134,58 +134,81 @@ model! {
 }
 
 /// The family of freight wagons on two three-piece bogies, written once:
-/// a variant is an invocation that fills its slots (`Wagon` below and
-/// `crate::wagon_variants`), and each becomes its own compiled model
-/// implementing [`FreightWagon`]. The slots: the wedge angle (from the
-/// vertical column face), the car body's mass (a run-time parameter with
-/// this default), inertia and c.g. height at the drawing position, the
-/// side-bearing template (`clearance_side_bearings` or
-/// `constant_contact_side_bearings`) and the static spring forces.
+/// a structural variant is an invocation that picks its side-bearing
+/// template (`clearance_side_bearings` or `constant_contact_side_bearings`;
+/// `Wagon` below and `crate::wagon_variants`), and each becomes its own
+/// compiled model implementing [`FreightWagon`]. Every number that does not
+/// change the structure (masses, inertias, the car body's height, the wedge
+/// angle, contact-point spacings, clearances, preloads, friction) is a
+/// run-time parameter with a declared range, so numeric variants are
+/// parameter files (`models/variants/`).
 macro_rules! freight_wagon {
     (
         $(#[$attr:meta])*
         $vis:vis struct $name:ident;
-        wedge_angle: $wedge_angle:tt,
-        car_body: { mass: $car_body_mass:tt, inertia: $car_body_inertia:tt, height: $car_body_height:tt },
-        side_bearings: $side_bearings:ident,
-        preloads: { wedge: $wedge_preload:tt, nest: $nest_preload:tt } $(,)?
+        side_bearings: $side_bearings:ident $(,)?
     ) => {
         model_dsl::model! {
             $(#[$attr])*
             $vis struct $name;
             params {
                 /// Forward speed V.
-                speed: 23 m/s,
+                speed: 23 m/s in [0 m/s, 60 m/s],
                 /// Half-sine lateral track irregularity: amplitude, wavelength, start.
-                irregularity_amplitude: 0 m,
-                irregularity_wavelength: 9 m,
-                irregularity_start: 20 m,
-                /// Mass of the car body (with its cargo).
-                car_body_mass: $car_body_mass,
-                /// Static force of each wedge spring (585 kN/m x the static deflection).
-                wedge_preload: $wedge_preload,
+                irregularity_amplitude: 0 m in [-50 mm, 50 mm],
+                irregularity_wavelength: 9 m in [1 m, 100 m],
+                irregularity_start: 20 m in [0 m, 100 km],
+                /// Mass of the car body (with its cargo); the empty car body
+                /// of SPEC Table 2.1.
+                car_body_mass: 12400 kg in [5 t, 100 t],
+                /// The car body's moments of inertia about its c.g. (roll,
+                /// pitch, yaw), SPEC Table 2.1.
+                car_body_inertia_roll: 21840 kg m2 in [1e4 kg m2, 2e6 kg m2],
+                car_body_inertia_pitch: 74785 kg m2 in [1e4 kg m2, 2e6 kg m2],
+                car_body_inertia_yaw: 87666 kg m2 in [1e4 kg m2, 2e6 kg m2],
+                /// Height of the car body's c.g. above the rail top at the
+                /// drawing position, SPEC Table 2.1.
+                car_body_height: 1.910 m in [1.2 m, 2.8 m],
+                /// Static force of each wedge spring (585 kN/m x the static
+                /// deflection, 8.13 mm empty: `static_deflection`).
+                wedge_preload: 4.755 kN in [0 kN, 60 kN],
                 /// Static force of each bolster nest (2930 kN/m x the static deflection).
-                nest_preload: $nest_preload,
+                nest_preload: 23.81 kN in [0 kN, 300 kN],
+                /// Angle of the wedge's inclined face from its vertical column face.
+                wedge_angle: 45 deg in [30 deg, 60 deg],
+                /// Half the spacing across the track of the contact points on
+                /// a wedge's column and slope faces (its side walls stand at 70 mm).
+                wedge_face_half_width: 60 mm in [20 mm, 70 mm],
+                /// Half the spacing along the track of an axle box's two crown
+                /// points on the pedestal roof (the jaws stand at 130 mm).
+                axle_box_crown_half_spacing: 100 mm in [30 mm, 130 mm],
+                /// Radius of the four points of a centre plate's face on its bowl
+                /// (the bowl is 150 mm in radius).
+                centre_plate_face_radius: 140 mm in [50 mm, 150 mm],
+                /// Radial gap between a centre plate's rim and its bowl's wall.
+                centre_bowl_clearance: 1 mm in [0 mm, 5 mm],
+                /// Vertical gap at each clearance side bearing (SPEC section 3: 4 mm).
+                side_bearing_clearance: 4 mm in [0 mm, 12 mm],
                 /// Breakaway friction coefficient of the axle box crowns on the
                 /// pedestal roofs (Table 2.3: 0.36; sliding 0.30 / 0.36 of it).
-                axle_box_friction: 0.36,
+                axle_box_friction: 0.36 in [0.05, 0.8],
                 /// Breakaway friction coefficient of the centre plate on its bowl
                 /// (Table 2.3: 0.20; sliding 0.17 / 0.20 of it).
-                centre_plate_friction: 0.20,
+                centre_plate_friction: 0.20 in [0.05, 0.8],
                 /// Gap between an axle box and each pedestal jaw (fore and aft).
-                pedestal_clearance_x: 2 mm,
+                pedestal_clearance_x: 2 mm in [0 mm, 20 mm],
                 /// Gap between an axle box and each lateral stop (inner and outer).
-                pedestal_clearance_y: 5 mm,
+                pedestal_clearance_y: 5 mm in [0 mm, 30 mm],
                 /// Breakaway friction coefficient of the wedges on the side-frame
                 /// columns (Table 2.3: 0.30; sliding 0.25 / 0.30 of it).
-                wedge_column_friction: 0.30,
+                wedge_column_friction: 0.30 in [0.05, 0.8],
                 /// Longitudinal stiffness between a bogie's two side frames at
                 /// its centre, as a cross brace gives (none in the 18-100):
-                /// it resists the bogie's warp.
-                side_frame_brace_stiffness: 0 N/m,
+                /// it resists the bogie's warp. A study parameter only.
+                side_frame_brace_stiffness: 0 N/m in [0 N/m, 1e9 N/m],
                 /// Viscous damping of the nests along x, y, z, only to settle to
                 /// equilibrium (`Wagon::settle`); zero in every run (SPEC section 2).
-                settling_damping: 0 N s/m,
+                settling_damping: 0 N s/m in [0 N s/m, 1e8 N s/m],
             }
             body ground {
                 // Track markers at the nominal axle height over each wheelset.
@@ -196,50 +219,50 @@ macro_rules! freight_wagon {
             }
             body car_body {
                 mass: car_body_mass,
-                inertia: $car_body_inertia,
-                at: (0, 0, $car_body_height),
+                inertia: (car_body_inertia_roll, car_body_inertia_pitch, car_body_inertia_yaw),
+                at: (0, 0, car_body_height),
                 // Centre plates: four points on the face (radius 0.14 m, near its edge) 0.806 m
                 // above the rail top, four on the rim (radius 0.15 m) at half the
                 // bowl's 30 mm depth; side bearing pads at y = +-0.762 m.
-                marker face_1_front at (4.325 m + 0.14 m, 0, 0.806 m - $car_body_height);
-                marker face_2_front at (4.325 m - 0.14 m, 0, 0.806 m - $car_body_height);
-                marker face_3_front at (4.325 m, 0.14 m, 0.806 m - $car_body_height);
-                marker face_4_front at (4.325 m, -0.14 m, 0.806 m - $car_body_height);
-                marker rim_1_front at (4.325 m + 0.15 m, 0, 0.821 m - $car_body_height);
-                marker rim_2_front at (4.325 m - 0.15 m, 0, 0.821 m - $car_body_height);
-                marker rim_3_front at (4.325 m, 0.15 m, 0.821 m - $car_body_height);
-                marker rim_4_front at (4.325 m, -0.15 m, 0.821 m - $car_body_height);
-                marker pad_left_front at (4.325 m, 0.762 m, 0.806 m - $car_body_height);
-                marker pad_right_front at (4.325 m, -0.762 m, 0.806 m - $car_body_height);
-                marker face_1_rear at (-4.325 m + 0.14 m, 0, 0.806 m - $car_body_height);
-                marker face_2_rear at (-4.325 m - 0.14 m, 0, 0.806 m - $car_body_height);
-                marker face_3_rear at (-4.325 m, 0.14 m, 0.806 m - $car_body_height);
-                marker face_4_rear at (-4.325 m, -0.14 m, 0.806 m - $car_body_height);
-                marker rim_1_rear at (-4.325 m + 0.15 m, 0, 0.821 m - $car_body_height);
-                marker rim_2_rear at (-4.325 m - 0.15 m, 0, 0.821 m - $car_body_height);
-                marker rim_3_rear at (-4.325 m, 0.15 m, 0.821 m - $car_body_height);
-                marker rim_4_rear at (-4.325 m, -0.15 m, 0.821 m - $car_body_height);
-                marker pad_left_rear at (-4.325 m, 0.762 m, 0.806 m - $car_body_height);
-                marker pad_right_rear at (-4.325 m, -0.762 m, 0.806 m - $car_body_height);
+                marker face_1_front at (4.325 m + centre_plate_face_radius, 0, 0.806 m - car_body_height);
+                marker face_2_front at (4.325 m - centre_plate_face_radius, 0, 0.806 m - car_body_height);
+                marker face_3_front at (4.325 m, centre_plate_face_radius, 0.806 m - car_body_height);
+                marker face_4_front at (4.325 m, -centre_plate_face_radius, 0.806 m - car_body_height);
+                marker rim_1_front at (4.325 m + 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_2_front at (4.325 m - 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_3_front at (4.325 m, 0.15 m, 0.821 m - car_body_height);
+                marker rim_4_front at (4.325 m, -0.15 m, 0.821 m - car_body_height);
+                marker pad_left_front at (4.325 m, 0.762 m, 0.806 m - car_body_height);
+                marker pad_right_front at (4.325 m, -0.762 m, 0.806 m - car_body_height);
+                marker face_1_rear at (-4.325 m + centre_plate_face_radius, 0, 0.806 m - car_body_height);
+                marker face_2_rear at (-4.325 m - centre_plate_face_radius, 0, 0.806 m - car_body_height);
+                marker face_3_rear at (-4.325 m, centre_plate_face_radius, 0.806 m - car_body_height);
+                marker face_4_rear at (-4.325 m, -centre_plate_face_radius, 0.806 m - car_body_height);
+                marker rim_1_rear at (-4.325 m + 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_2_rear at (-4.325 m - 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_3_rear at (-4.325 m, 0.15 m, 0.821 m - car_body_height);
+                marker rim_4_rear at (-4.325 m, -0.15 m, 0.821 m - car_body_height);
+                marker pad_left_rear at (-4.325 m, 0.762 m, 0.806 m - car_body_height);
+                marker pad_right_rear at (-4.325 m, -0.762 m, 0.806 m - car_body_height);
             }
-            template wedge(b: end, s: side, e: end, wedge_angle: angle) {
+            template wedge(b: end, s: side, e: end) {
                 body wedge {
                     mass: 21.6 kg,
                     inertia: (0.08, 0.103, 0.102) kg m2,
                     at: (b * 4.325 m + e * 0.335 m, s * 0.978 m, 0.567 m),
                     marker bottom at (0, 0, -0.2 m / 3);
                     // A: vertical face, 10 mm in from its corners.
-                    marker a1 at (e * 0.2 m / 3, 0.06 m, 0.4 m / 3 - 0.01 m);
-                    marker a2 at (e * 0.2 m / 3, -0.06 m, 0.4 m / 3 - 0.01 m);
-                    marker a3 at (e * 0.2 m / 3, 0.06 m, 0.01 m - 0.2 m / 3);
-                    marker a4 at (e * 0.2 m / 3, -0.06 m, 0.01 m - 0.2 m / 3);
+                    marker a1 at (e * 0.2 m / 3, wedge_face_half_width, 0.4 m / 3 - 0.01 m);
+                    marker a2 at (e * 0.2 m / 3, -wedge_face_half_width, 0.4 m / 3 - 0.01 m);
+                    marker a3 at (e * 0.2 m / 3, wedge_face_half_width, 0.01 m - 0.2 m / 3);
+                    marker a4 at (e * 0.2 m / 3, -wedge_face_half_width, 0.01 m - 0.2 m / 3);
                     // B: inclined face at 10 % and 90 % of its height, at
                     // `wedge_angle` from the vertical face (it turns about its
                     // upper edge; at 45 deg the face runs corner to corner).
-                    marker b1 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), 0.06 m, 0.4 m / 3 - 0.02 m);
-                    marker b2 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), -0.06 m, 0.4 m / 3 - 0.02 m);
-                    marker b3 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), 0.06 m, 0.4 m / 3 - 0.18 m);
-                    marker b4 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), -0.06 m, 0.4 m / 3 - 0.18 m);
+                    marker b1 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.02 m);
+                    marker b2 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.02 m);
+                    marker b3 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.18 m);
+                    marker b4 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.18 m);
                     // C: side walls, two points each.
                     marker c1 at (e * (0.2 m / 3 - 0.04 m), 0.07 m, 0.12 m - 0.2 m / 3);
                     marker c2 at (e * (0.2 m / 3 - 0.12 m), 0.07 m, 0.04 m - 0.2 m / 3);
@@ -290,7 +313,7 @@ macro_rules! freight_wagon {
                     preset: axle_box_side_frame, clearance: pedestal_clearance_y,
                 }
             }
-            template bogie(b: end, wedge_angle: angle) {
+            template bogie(b: end) {
                 body wheelset_front {
                     mass: 1500 kg,
                     inertia: (925, 200, 925) kg m2,
@@ -299,8 +322,8 @@ macro_rules! freight_wagon {
                     marker axle at (0, 0, 0) unspun;
                     // Axle box (left): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_left_crown_fore at (0.1 m, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_crown_aft at (-0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
                     marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
                     marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
                     marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
@@ -309,8 +332,8 @@ macro_rules! freight_wagon {
                     marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
                     // Axle box (right): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_right_crown_fore at (0.1 m, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_crown_aft at (-0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
                     marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
                     marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
                     marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
@@ -326,8 +349,8 @@ macro_rules! freight_wagon {
                     marker axle at (0, 0, 0) unspun;
                     // Axle box (left): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_left_crown_fore at (0.1 m, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_crown_aft at (-0.1 m, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
                     marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
                     marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
                     marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
@@ -336,8 +359,8 @@ macro_rules! freight_wagon {
                     marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
                     // Axle box (right): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_right_crown_fore at (0.1 m, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_crown_aft at (-0.1 m, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
                     marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
                     marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
                     marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
@@ -449,18 +472,18 @@ macro_rules! freight_wagon {
                     c: (settling_damping, settling_damping, settling_damping, 0, 0, 0),
                     preload: (0, 0, nest_preload, 0, 0, 0),
                 }
-                instance wedge_left_front = wedge(b, left, front, wedge_angle);
-                instance wedge_left_rear = wedge(b, left, rear, wedge_angle);
-                instance wedge_right_front = wedge(b, right, front, wedge_angle);
-                instance wedge_right_rear = wedge(b, right, rear, wedge_angle);
+                instance wedge_left_front = wedge(b, left, front);
+                instance wedge_left_rear = wedge(b, left, rear);
+                instance wedge_right_front = wedge(b, right, front);
+                instance wedge_right_rear = wedge(b, right, rear);
                 contact centre_plate: point_plane(car_body.[face_1[b], face_2[b], face_3[b], face_4[b]] -> bolster.bowl) {
                     preset: centre_plate_bowl,
                     mu0: centre_plate_friction, mu_inf: centre_plate_friction * (0.17 / 0.20),
                 }
-                contact bowl_wall_1: point_plane(car_body.rim_1[b] -> bolster.wall_1) { preset: centre_plate_bowl, clearance: 1 mm }
-                contact bowl_wall_2: point_plane(car_body.rim_2[b] -> bolster.wall_2) { preset: centre_plate_bowl, clearance: 1 mm }
-                contact bowl_wall_3: point_plane(car_body.rim_3[b] -> bolster.wall_3) { preset: centre_plate_bowl, clearance: 1 mm }
-                contact bowl_wall_4: point_plane(car_body.rim_4[b] -> bolster.wall_4) { preset: centre_plate_bowl, clearance: 1 mm }
+                contact bowl_wall_1: point_plane(car_body.rim_1[b] -> bolster.wall_1) { preset: centre_plate_bowl, clearance: centre_bowl_clearance }
+                contact bowl_wall_2: point_plane(car_body.rim_2[b] -> bolster.wall_2) { preset: centre_plate_bowl, clearance: centre_bowl_clearance }
+                contact bowl_wall_3: point_plane(car_body.rim_3[b] -> bolster.wall_3) { preset: centre_plate_bowl, clearance: centre_bowl_clearance }
+                contact bowl_wall_4: point_plane(car_body.rim_4[b] -> bolster.wall_4) { preset: centre_plate_bowl, clearance: centre_bowl_clearance }
                 instance side_bearings = $side_bearings(b);
                 output axle_load_front = rails_front.fz;
                 output axle_load_rear = rails_rear.fz;
@@ -486,10 +509,10 @@ macro_rules! freight_wagon {
             // Side bearings, two kinds (a variant picks one by name).
             template clearance_side_bearings(b: end) {
                 contact left: point_plane(car_body.pad_left[b] -> bolster.side_bearing_left) {
-                    preset: side_bearing, clearance: 4 mm,
+                    preset: side_bearing, clearance: side_bearing_clearance,
                 }
                 contact right: point_plane(car_body.pad_right[b] -> bolster.side_bearing_right) {
-                    preset: side_bearing, clearance: 4 mm,
+                    preset: side_bearing, clearance: side_bearing_clearance,
                 }
                 output force_left = left.fz;
                 output force_right = right.fz;
@@ -516,8 +539,8 @@ macro_rules! freight_wagon {
                 output force_left = pad_left.fz + stop_left.fz;
                 output force_right = pad_right.fz + stop_right.fz;
             }
-            instance front = bogie(front, $wedge_angle);
-            instance rear = bogie(rear, $wedge_angle);
+            instance front = bogie(front);
+            instance rear = bogie(rear);
             output lead_lateral = front.wheelset_front.y;
             output lead_lateral_velocity = front.wheelset_front.vy;
         }
@@ -563,6 +586,9 @@ macro_rules! freight_wagon {
                     .map(|i| (Self::PARAM_NAMES[i], Self::PARAM_UNITS[i], values[i]))
                     .collect()
             }
+            fn parameter_ranges() -> &'static [Option<(f64, f64)>] {
+                Self::PARAM_RANGES
+            }
         }
     };
 }
@@ -575,12 +601,7 @@ freight_wagon! {
     /// (SPEC section 6). Wedge geometry as in `crate::rig`; the rest in the
     /// module doc.
     pub struct Wagon;
-    wedge_angle: (45 deg),
-    car_body: { mass: (12400 kg), inertia: (21840 kg m2, 74785 kg m2, 87666 kg m2), height: (1.910 m) },
     side_bearings: clearance_side_bearings,
-    // 585 and 2930 kN/m x the empty car's static deflection 8.13 mm
-    // (`static_deflection`).
-    preloads: { wedge: (4.755 kN), nest: (23.81 kN) },
 }
 
 /// Bodies of one bogie (instance prefix `front.` or `rear.`).
@@ -670,8 +691,11 @@ pub trait FreightWagon: System + Sized {
     fn output_units() -> &'static [&'static str];
     /// Run-time parameters: name, SI unit, value.
     fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
+    /// The declared range of each parameter (SI, ends included), in the
+    /// order of `parameters`.
+    fn parameter_ranges() -> &'static [Option<(f64, f64)>];
     /// Sets the run-time parameter `name` (SI value); an error names the
-    /// known parameters.
+    /// known parameters and a value outside its range.
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
 
     /// Index of the state called `name`.

@@ -8,6 +8,7 @@ pub mod critical;
 pub mod flange;
 pub mod hunting;
 pub mod motions;
+pub mod parameter_file;
 pub mod plot;
 pub mod sweep;
 pub mod units;

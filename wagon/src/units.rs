@@ -34,6 +34,14 @@ impl Dimension {
         Dimension([length, mass, time, angle])
     }
 
+    /// The dimension without its angle: the models' units carry none (an
+    /// angle is a pure number to them, "N m" stands for "N m/rad" too).
+    fn without_angle(self) -> Dimension {
+        let mut d = self.0;
+        d[ANGLE] = 0;
+        Dimension(d)
+    }
+
     fn times(self, other: Dimension, power: i8) -> Dimension {
         let mut d = self.0;
         for (a, b) in d.iter_mut().zip(other.0) {
@@ -356,7 +364,9 @@ pub fn parse(text: &str) -> Result<Quantity, UnitError> {
 
 /// Parses a quantity in the dimension of the SI unit `si_unit` (as the
 /// models name their parameters' units: "m", "N s/m", "1 (dimensionless)"),
-/// into its SI value: "2mm" for "m" -> 0.002.
+/// into its SI value: "2mm" for "m" -> 0.002. The models' units hold no
+/// angles, so an angle is taken where a pure number is due ("37.5 deg" ->
+/// 0.654 rad) and "kN m/rad" where "N m" is.
 pub fn parse_in(text: &str, si_unit: &str) -> Result<f64, UnitError> {
     // The models write a pure number's unit "1 (dimensionless)".
     let want = if si_unit.trim().is_empty() || si_unit.trim_start().starts_with('1') {
@@ -368,11 +378,11 @@ pub fn parse_in(text: &str, si_unit: &str) -> Result<f64, UnitError> {
     };
     let q = parse(text)?;
     let shown = text.trim();
-    if q.dimension == want {
+    if q.dimension.without_angle() == want.without_angle() {
         return Ok(q.si);
     }
     Err(UnitError(if want == Dimension::NONE {
-        format!("{shown} should be a pure number")
+        format!("{shown} should be a pure number or an angle")
     } else if !q.has_unit {
         format!("{shown} has no unit; give it in {si_unit} or a multiple of it (for example {shown}{si_unit})")
     } else {
@@ -703,6 +713,11 @@ mod tests {
         assert!(close(parse_in("15 kN s/m", "N s/m").unwrap(), 15e3));
         assert!(close(parse_in("0.3", "1 (dimensionless)").unwrap(), 0.3));
         assert!(close(parse_in("30%", "1 (dimensionless)").unwrap(), 0.3));
+        // The models' units hold no angles: an angle where a pure number is
+        // due, a rotational stiffness where "N m" is.
+        let angle = parse_in("37.5 deg", "1 (dimensionless)").unwrap();
+        assert!(close(angle, 37.5f64.to_radians()));
+        assert!(close(parse_in("12 kN m/rad", "N m").unwrap(), 12e3));
         let no_unit = parse_in("2", "m").unwrap_err().to_string();
         assert!(
             no_unit.contains("has no unit") && no_unit.contains("2m"),

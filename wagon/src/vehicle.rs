@@ -4,11 +4,13 @@
 //! family (speed and irregularity parameters, settling to static
 //! equilibrium, the outputs `lead_lateral` and `lead_lateral_velocity` of
 //! the leading wheelset; the plots also read the bodies of [`WHEELSETS`] and
-//! [`CAR_BODY`] and the outputs [`RAIL_FORCES_Y`]). A new variant listed in
-//! `models::wagon_variants` is one here too (`docs/authoring.md`).
+//! [`CAR_BODY`] and the outputs [`RAIL_FORCES_Y`]). Every compiled model
+//! and parameter-file variant listed in `models::wagon_variants` is one here
+//! too (`docs/authoring.md`).
 
+use crate::parameter_file::ParameterFile;
 use models::wagon::{FreightWagon, StateKind};
-use models::wagon_variants::{visit_wagon, WagonVisitor, WAGON_MODELS};
+use models::wagon_variants::{visit_wagon, WagonVisitor, WAGON_MODELS, WAGON_VARIANTS};
 use runtime::solver::{ParkOptions, Recorder, SolveError, SolveStats};
 use runtime::system::System;
 
@@ -36,6 +38,8 @@ pub trait HuntingVehicle: System {
     fn output_unit(&self, name: &str) -> Option<&'static str>;
     /// Run-time parameters: name, SI unit, value.
     fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
+    /// The declared range of each parameter (SI), in the order of `parameters`.
+    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>];
     /// Sets a run-time parameter by name (SI value).
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
 }
@@ -65,6 +69,9 @@ impl<W: FreightWagon> HuntingVehicle for W {
     fn parameters(&self) -> Vec<(&'static str, &'static str, f64)> {
         FreightWagon::parameters(self)
     }
+    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>] {
+        W::parameter_ranges()
+    }
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
         FreightWagon::set_parameter(self, name, value)
     }
@@ -74,17 +81,22 @@ impl<W: FreightWagon> HuntingVehicle for W {
 /// axle 0.925 m ahead [m].
 const LEADING_WHEELSET_X: f64 = 4.325 + 0.925;
 
-/// A registered vehicle: its `--model` name and a description
-/// (`models::wagon_variants::WAGON_MODELS`).
-#[derive(Clone, Copy)]
+/// A registered vehicle: a compiled model, or a parameter file over one.
+#[derive(Clone, Debug)]
 pub struct VehicleEntry {
+    /// Its `--model` name.
     pub name: &'static str,
-    pub description: &'static str,
+    pub description: String,
+    /// The compiled model it runs (its own name for a compiled model).
+    pub compiled: &'static str,
+    /// The parameter file of a numeric variant.
+    pub variant: Option<ParameterFile>,
 }
 
 impl VehicleEntry {
-    /// A new simulator of this model, on its default parameters.
-    pub fn build(&self) -> Box<dyn HuntingVehicle> {
+    /// A new simulator of this model on its parameters (a variant's file
+    /// applied to its compiled model's defaults).
+    pub fn build(&self) -> Result<Box<dyn HuntingVehicle>, String> {
         struct Build;
         impl WagonVisitor for Build {
             type Output = Box<dyn HuntingVehicle>;
@@ -92,42 +104,64 @@ impl VehicleEntry {
                 Box::new(W::at_speed(1.0))
             }
         }
-        visit_wagon(self.name, Build).expect("every listed model is visited")
+        let mut vehicle = visit_wagon(self.compiled, Build)
+            .ok_or_else(|| format!("{}: no compiled model `{}`", self.name, self.compiled))?;
+        if let Some(file) = &self.variant {
+            file.apply(vehicle.as_mut(), &[], "")?;
+        }
+        Ok(vehicle)
     }
 }
 
-/// The vehicles `--model` can name; the first is the default.
-pub const VEHICLES: &[VehicleEntry] = &{
-    let mut entries = [VehicleEntry {
-        name: "",
-        description: "",
-    }; WAGON_MODELS.len()];
-    let mut i = 0;
-    while i < WAGON_MODELS.len() {
-        entries[i] = VehicleEntry {
-            name: WAGON_MODELS[i].0,
-            description: WAGON_MODELS[i].1,
-        };
-        i += 1;
+/// The vehicles `--model` can name: the compiled models, then the
+/// parameter-file variants; the first is the default. A variant file that
+/// does not parse or names no compiled model is an error here (the
+/// registry's test runs every one).
+pub fn vehicles() -> Result<Vec<VehicleEntry>, String> {
+    let mut entries: Vec<VehicleEntry> = WAGON_MODELS
+        .iter()
+        .map(|(name, description)| VehicleEntry {
+            name,
+            description: description.to_string(),
+            compiled: name,
+            variant: None,
+        })
+        .collect();
+    for v in WAGON_VARIANTS {
+        let file = ParameterFile::parse(v.path, v.text)?;
+        let compiled = file.model.as_deref().unwrap_or(DEFAULT_MODEL);
+        let compiled = WAGON_MODELS
+            .iter()
+            .map(|(n, _)| *n)
+            .find(|n| *n == compiled)
+            .ok_or_else(|| format!("{}: model `{compiled}` is not a compiled model", v.path))?;
+        entries.push(VehicleEntry {
+            name: v.name,
+            description: file.description.clone().unwrap_or_default(),
+            compiled,
+            variant: Some(file),
+        });
     }
-    entries
-};
+    Ok(entries)
+}
 
 /// The default `--model`.
 pub const DEFAULT_MODEL: &str = "empty";
 
 /// The registered vehicle called `name`, or an error listing the names.
-pub fn vehicle(name: &str) -> Result<&'static VehicleEntry, String> {
-    VEHICLES.iter().find(|v| v.name == name).ok_or_else(|| {
-        let known: Vec<String> = VEHICLES
-            .iter()
-            .map(|v| format!("{} ({})", v.name, v.description))
-            .collect();
-        format!(
-            "unknown model '{name}': the hunting vehicles are {}",
-            known.join(", ")
-        )
-    })
+pub fn vehicle(name: &str) -> Result<VehicleEntry, String> {
+    let all = vehicles()?;
+    if let Some(v) = all.iter().find(|v| v.name == name) {
+        return Ok(v.clone());
+    }
+    let known: Vec<String> = all
+        .iter()
+        .map(|v| format!("{} ({})", v.name, v.description))
+        .collect();
+    Err(format!(
+        "unknown model '{name}': the hunting vehicles are {} (`wagon models` describes them; `--params FILE.toml` sets parameters from a file)",
+        known.join(", ")
+    ))
 }
 
 /// The wheelsets, leading first, and the car body (the names the time
@@ -178,7 +212,7 @@ mod tests {
 
     #[test]
     fn the_wagon_has_the_hunting_outputs_with_their_units() {
-        let wagon = vehicle(DEFAULT_MODEL).unwrap().build();
+        let wagon = vehicle(DEFAULT_MODEL).unwrap().build().unwrap();
         assert_eq!(wagon.output_unit(LEAD_LATERAL), Some("m"));
         assert_eq!(wagon.output_unit(LEAD_LATERAL_VELOCITY), Some("m/s"));
         assert_eq!(wagon.output_unit("front.rail_force_y_front"), Some("N"));

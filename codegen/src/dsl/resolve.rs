@@ -235,7 +235,14 @@ fn params(model: &ast::Model) -> syn::Result<Vec<ir::Param>> {
         };
         let dim = s.dim.unwrap_or(Dim::NONE);
         let bounds = match &decl.bounds {
-            Some(b) => match errors.take(param_bounds(&lower, &name, default, s.dim, &decl.written, b)) {
+            Some(b) => match errors.take(param_bounds(
+                &lower,
+                &name,
+                default,
+                s.dim,
+                &decl.written,
+                b,
+            )) {
                 Some(b) => Some(b),
                 None => continue,
             },

@@ -106,7 +106,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             return Err(bad(format!("--models names {m} twice")));
         }
         let entry = vehicle::vehicle(m).map_err(bad)?;
-        args.parameters.apply(entry.build().as_mut())?;
+        let mut wagon = entry.build().map_err(CliError::Failed)?;
+        args.parameters.apply(&entry, wagon.as_mut())?;
         entries.push(entry);
     }
     let case = args.hunting.case();
@@ -124,8 +125,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let results: Vec<Result<hunting::HuntingResult, CliError>> = entries
         .par_iter()
         .map(|entry| {
-            let mut wagon = entry.build();
-            args.parameters.apply(wagon.as_mut())?;
+            let mut wagon = entry.build().map_err(CliError::Failed)?;
+            args.parameters.apply(entry, wagon.as_mut())?;
             hunting::run_hunting(wagon.as_mut(), &case, onset, |_| {})
                 .map_err(|e| CliError::Failed(format!("model {}: {e}", entry.name)))
         })
@@ -158,6 +159,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 merge: Vec::new(),
                 model: m.clone(),
                 parameters: ParameterArgs {
+                    params: args.parameters.params.clone(),
                     set: args.parameters.set.clone(),
                 },
                 out: dir.clone(),

@@ -75,8 +75,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         end_speed_m_per_s: args.end_speed,
     };
     settings.check().map_err(CliError::BadInput)?;
-    let mut wagon = entry.build();
-    args.parameters.apply(wagon.as_mut())?;
+    let mut wagon = entry.build().map_err(CliError::Failed)?;
+    args.parameters.apply(&entry, wagon.as_mut())?;
     let out = OutputDir::create(&args.out)?;
     let span = settings.start_speed_m_per_s - settings.end_speed_m_per_s;
     let bar = ProgressBar::new(1000);

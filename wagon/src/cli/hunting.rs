@@ -6,11 +6,12 @@ use super::output::{Column, OutputDir, Progress};
 use super::CliError;
 use crate::flange;
 use crate::hunting::{self, HuntingCase, HuntingError, HuntingResult, RECORD_INTERVAL};
+use crate::parameter_file::ParameterFile;
 use crate::plot::{self, PlotSpec, Series};
 use crate::units;
 use crate::vehicle::{
-    self, coordinate_unit, HuntingVehicle, CAR_BODY, LEAD_LATERAL, LEAD_LATERAL_VELOCITY,
-    RAIL_FORCES_Y, WHEELSETS,
+    self, coordinate_unit, HuntingVehicle, VehicleEntry, CAR_BODY, LEAD_LATERAL,
+    LEAD_LATERAL_VELOCITY, RAIL_FORCES_Y, WHEELSETS,
 };
 use serde::Serialize;
 use std::path::PathBuf;
@@ -42,6 +43,10 @@ impl CaseArgs {
 /// Run-time parameters of the model changed for a run (no recompiling).
 #[derive(clap::Args, Debug, Default)]
 pub struct ParameterArgs {
+    /// A parameter file (TOML: `[params]` with `name = "value unit"` lines;
+    /// `models/variants/*.toml` are examples), applied before `--set`.
+    #[arg(long = "params", value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
     /// Change a run-time parameter of the model, NAME=VALUE with its unit
     /// (`wagon models` lists them), e.g. `--set axle_box_friction=0.3
     /// --set pedestal_clearance_x=1mm`; repeatable.
@@ -65,9 +70,53 @@ pub struct Parameter {
     pub value: f64,
 }
 
+/// Why a parameter file may not set a case parameter.
+const SET_BY_THE_CASE: &str = "is set by the case (--speed, --disturbance)";
+
 impl ParameterArgs {
-    /// Sets each `--set` on `vehicle`, or says which one is wrong and why.
-    pub fn apply(&self, vehicle: &mut dyn HuntingVehicle) -> Result<(), CliError> {
+    /// The `--params` file, read and checked against the model `entry`.
+    fn file(&self, entry: &VehicleEntry) -> Result<Option<ParameterFile>, CliError> {
+        let Some(path) = &self.params else {
+            return Ok(None);
+        };
+        let file = ParameterFile::read(path).map_err(CliError::BadInput)?;
+        if let Some(model) = &file.model {
+            if model != entry.compiled && model != entry.name {
+                return Err(CliError::BadInput(format!(
+                    "{}: written for model `{model}`, but the run's model is `{}`; add `--model {model}`",
+                    file.origin, entry.name
+                )));
+            }
+        }
+        Ok(Some(file))
+    }
+
+    /// The file's parameters and then `--set`'s, as `NAME=VALUE` items (a
+    /// sweep keeps them in its settings, so its shards need no file).
+    pub fn items(&self, entry: &VehicleEntry) -> Result<Vec<String>, CliError> {
+        let mut items: Vec<String> = match self.file(entry)? {
+            Some(file) => file
+                .params
+                .iter()
+                .map(|(n, v)| format!("{n}={v}"))
+                .collect(),
+            None => Vec::new(),
+        };
+        items.extend(self.set.iter().cloned());
+        Ok(items)
+    }
+
+    /// Sets the `--params` file and each `--set` on `vehicle` (the model
+    /// `entry`), or says which one is wrong and why.
+    pub fn apply(
+        &self,
+        entry: &VehicleEntry,
+        vehicle: &mut dyn HuntingVehicle,
+    ) -> Result<(), CliError> {
+        if let Some(file) = self.file(entry)? {
+            file.apply(vehicle, &CASE_PARAMETERS, SET_BY_THE_CASE)
+                .map_err(CliError::BadInput)?;
+        }
         let known = vehicle.parameters();
         for item in &self.set {
             let (name, text) = item.split_once('=').ok_or_else(|| {
@@ -78,7 +127,7 @@ impl ParameterArgs {
             let name = name.trim();
             if CASE_PARAMETERS.contains(&name) {
                 return Err(CliError::BadInput(format!(
-                    "--set {item}: {name} is set by the case (--speed, --disturbance)"
+                    "--set {item}: {name} {SET_BY_THE_CASE}"
                 )));
             }
             let (_, unit, _) = known.iter().find(|(n, _, _)| *n == name).ok_or_else(|| {
@@ -167,8 +216,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let case = args.case.case();
     case.check()?;
     let onset = flange::standard_onset().map_err(CliError::Failed)?;
-    let mut wagon = entry.build();
-    args.parameters.apply(wagon.as_mut())?;
+    let mut wagon = entry.build().map_err(CliError::Failed)?;
+    args.parameters.apply(&entry, wagon.as_mut())?;
     let out = OutputDir::create(&args.out)?;
     let mut progress = Progress::new("hunting", case.duration);
     let result = hunting::run_hunting(wagon.as_mut(), &case, onset, |t| progress.set_time(t));

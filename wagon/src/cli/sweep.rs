@@ -68,15 +68,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let bad = CliError::BadInput;
     // Bad parameters are refused before any case runs.
-    args.parameters
-        .apply(vehicle::vehicle(&args.model).map_err(bad)?.build().as_mut())?;
+    let entry = vehicle::vehicle(&args.model).map_err(bad)?;
+    let mut wagon = entry.build().map_err(CliError::Failed)?;
+    args.parameters.apply(&entry, wagon.as_mut())?;
     let settings = SweepSettings {
         model: args.model.clone(),
         duration_s: args.duration,
         speeds_m_per_s: parse_range(&args.speeds, 1.0).map_err(|e| bad(format!("--speeds {e}")))?,
         disturbances_m: parse_range(&args.disturbances, 1e-3)
             .map_err(|e| bad(format!("--disturbances {e}")))?,
-        set: args.parameters.set.clone(),
+        set: args.parameters.items(&entry)?,
     };
     for case in settings.cases() {
         case.check()?;
@@ -132,14 +133,15 @@ fn run_cases(
     }
     let entry = vehicle::vehicle(&dir.settings.model).map_err(CliError::BadInput)?;
     let parameters = ParameterArgs {
+        params: None,
         set: dir.settings.set.clone(),
     };
     let outcomes: Vec<Result<(), String>> = pool.install(|| {
         todo.par_iter()
             .map(|case| {
-                let mut wagon = entry.build();
+                let mut wagon = entry.build()?;
                 parameters
-                    .apply(wagon.as_mut())
+                    .apply(&entry, wagon.as_mut())
                     .map_err(|e| e.to_string())?;
                 let what = format!("{} m/s, {} mm", case.speed, case.disturbance * 1e3);
                 let result = hunting::run_hunting(wagon.as_mut(), case, onset, |_| {})
