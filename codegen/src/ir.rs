@@ -238,6 +238,8 @@ pub struct Param {
     /// The interval a study may set it in (SI, both ends allowed), when the
     /// model declares one (`in [low, high]`).
     pub bounds: Option<(f64, f64)>,
+    /// The interval as written (`[30 deg, 60 deg]`), empty without one.
+    pub bounds_written: String,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]

@@ -55,6 +55,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
         })
         .collect();
     let n_values = n_params + m.derived_params.n_outputs();
+    let written: Vec<&str> = m.params.iter().map(|p| p.written.as_str()).collect();
+    let ranges_written: Vec<&str> = m.params.iter().map(|p| p.bounds_written.as_str()).collect();
     let defaults: Vec<Literal> = m
         .params
         .iter()
@@ -173,6 +175,10 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             /// The interval each parameter may be set in (SI, ends included),
             /// where the model declares one.
             pub const RANGES: &'static [::std::option::Option<(f64, f64)>] = &[#(#ranges),*];
+            /// Each default as the model writes it (`45 deg`).
+            pub const WRITTEN: &'static [&'static str] = &[#(#written),*];
+            /// Each range as the model writes it (`[30 deg, 60 deg]`; empty without one).
+            pub const RANGES_WRITTEN: &'static [&'static str] = &[#(#ranges_written),*];
 
             /// Values in declaration order.
             pub fn to_array(&self) -> [f64; #n_params] {
@@ -195,8 +201,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
                 if let Some((lo, hi)) = Self::RANGES[i] {
                     if !(lo..=hi).contains(&value) {
                         return Err(format!(
-                            "parameter `{}` = {} {} lies outside its range [{}, {}] {}",
-                            name, value, Self::UNITS[i], lo, hi, Self::UNITS[i]
+                            "parameter `{}` = {} ({}) lies outside its range {}",
+                            name, value, Self::UNITS[i], Self::RANGES_WRITTEN[i]
                         ));
                     }
                 }
@@ -231,6 +237,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             pub const PARAM_NAMES: &'static [&'static str] = #params_name::NAMES;
             pub const PARAM_UNITS: &'static [&'static str] = #params_name::UNITS;
             pub const PARAM_RANGES: &'static [::std::option::Option<(f64, f64)>] = #params_name::RANGES;
+            pub const PARAM_WRITTEN: &'static [&'static str] = #params_name::WRITTEN;
+            pub const PARAM_RANGES_WRITTEN: &'static [&'static str] = #params_name::RANGES_WRITTEN;
             const COL_PTR: &'static [usize] = &[#(#col_ptr),*];
             const ROW_IDX: &'static [usize] = &[#(#row_idx),*];
 

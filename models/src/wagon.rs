@@ -589,6 +589,9 @@ macro_rules! freight_wagon {
             fn parameter_ranges() -> &'static [Option<(f64, f64)>] {
                 Self::PARAM_RANGES
             }
+            fn parameters_as_written() -> (&'static [&'static str], &'static [&'static str]) {
+                (Self::PARAM_WRITTEN, Self::PARAM_RANGES_WRITTEN)
+            }
         }
     };
 }
@@ -694,6 +697,9 @@ pub trait FreightWagon: System + Sized {
     /// The declared range of each parameter (SI, ends included), in the
     /// order of `parameters`.
     fn parameter_ranges() -> &'static [Option<(f64, f64)>];
+    /// Each parameter's default and range as the model writes them (`45 deg`,
+    /// `[30 deg, 60 deg]`; an empty range where none is declared).
+    fn parameters_as_written() -> (&'static [&'static str], &'static [&'static str]);
     /// Sets the run-time parameter `name` (SI value); an error names the
     /// known parameters and a value outside its range.
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;

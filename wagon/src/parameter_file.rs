@@ -103,6 +103,7 @@ impl ParameterFile {
     ) -> Result<Vec<(&'static str, f64)>, String> {
         let known = vehicle.parameters();
         let ranges = vehicle.parameter_ranges();
+        let (_, ranges_written) = vehicle.parameters_as_written();
         let origin = &self.origin;
         let mut values = Vec::new();
         for (name, written) in &self.params {
@@ -126,9 +127,8 @@ impl ParameterFile {
             if let Some((lo, hi)) = ranges[i] {
                 if !(lo..=hi).contains(&value) {
                     return Err(format!(
-                        "{origin}: [params] {name} = \"{written}\" lies outside the range the model allows, [{}, {}]",
-                        format_si(lo, unit),
-                        format_si(hi, unit)
+                        "{origin}: [params] {name} = \"{written}\" lies outside the range the model allows, {}",
+                        ranges_written[i]
                     ));
                 }
             }
@@ -150,30 +150,6 @@ impl ParameterFile {
                 .map_err(|e| format!("{}: [params] {name}: {e}", self.origin))?;
         }
         Ok(())
-    }
-}
-
-/// An SI value with its unit, to six significant digits (angles, which the
-/// models keep dimensionless, in rad).
-pub fn format_si(value: f64, unit: &str) -> String {
-    let digits = if value == 0.0 {
-        0
-    } else {
-        (5 - value.abs().log10().floor() as i32).clamp(0, 12) as usize
-    };
-    let number = format!("{value:.digits$}");
-    let number = if number.contains('.') {
-        number
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    } else {
-        number
-    };
-    if unit.starts_with('1') {
-        number
-    } else {
-        format!("{number} {unit}")
     }
 }
 
@@ -199,18 +175,6 @@ mod tests {
                 ("wedge_angle".to_string(), "37.5 deg".to_string()),
             ]
         );
-    }
-
-    #[test]
-    fn si_values_show_six_significant_digits() {
-        assert_eq!(format_si(0.02, "m"), "0.02 m");
-        assert_eq!(
-            format_si(30f64.to_radians(), "1 (dimensionless)"),
-            "0.523599"
-        );
-        assert_eq!(format_si(1e9, "N/m"), "1000000000 N/m");
-        assert_eq!(format_si(0.0, "m"), "0 m");
-        assert_eq!(format_si(-0.05, "m"), "-0.05 m");
     }
 
     #[test]

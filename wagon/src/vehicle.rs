@@ -40,6 +40,8 @@ pub trait HuntingVehicle: System {
     fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
     /// The declared range of each parameter (SI), in the order of `parameters`.
     fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>];
+    /// Each parameter's default and range as the model writes them.
+    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]);
     /// Sets a run-time parameter by name (SI value).
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
 }
@@ -71,6 +73,9 @@ impl<W: FreightWagon> HuntingVehicle for W {
     }
     fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>] {
         W::parameter_ranges()
+    }
+    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]) {
+        W::parameters_as_written()
     }
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
         FreightWagon::set_parameter(self, name, value)

@@ -92,7 +92,13 @@ fn compare_and_models_refuse_bad_input() {
     let out = wagon(&["models"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8_lossy(&out.stdout);
-    for name in ["empty", "wedge-37.5", "constant-contact", "loaded"] {
+    for name in [
+        "empty",
+        "wedge-37.5",
+        "constant-contact",
+        "loaded",
+        "wedge-preload-6",
+    ] {
         assert!(text.contains(name), "{name} not listed: {text}");
     }
 }

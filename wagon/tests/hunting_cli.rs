@@ -345,3 +345,110 @@ fn a_short_hunting_case_writes_every_body_the_forces_and_plots() {
     }
     fs::remove_dir_all(&dir).ok();
 }
+
+/// The value of parameter `name` in a run's summary.json.
+fn summary_parameter(dir: &Path, name: &str) -> f64 {
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    summary["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == name)
+        .unwrap_or_else(|| panic!("no parameter {name} in {summary}"))["value"]
+        .as_f64()
+        .unwrap()
+}
+
+#[test]
+fn variants_and_parameter_files_run_and_bad_files_are_refused_before_the_run() {
+    // A variant by name and the same file by path: the file's values run.
+    let by_name = scratch("variant_by_name");
+    let short = ["--duration", "0.05s"];
+    let mut args = vec![
+        "hunting",
+        "--model",
+        "wedge-37.5",
+        "--out",
+        by_name.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&short);
+    assert_ok(&wagon(&args));
+    assert!((summary_parameter(&by_name, "wedge_angle") - 37.5f64.to_radians()).abs() < 1e-12);
+    let by_file = scratch("variant_by_file");
+    let loaded = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/variants/loaded.toml"
+    );
+    let mut args = vec![
+        "hunting",
+        "--params",
+        loaded,
+        "--out",
+        by_file.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&short);
+    assert_ok(&wagon(&args));
+    assert_eq!(summary_parameter(&by_file, "car_body_mass"), 70_400.0);
+
+    // Bad files: refused with the file, the key and what is allowed; no
+    // results folder is made.
+    let dir = scratch("bad_params");
+    fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        ("[params]\nwedge_angle = \"70 deg\"\n", "[params] wedge_angle = \"70 deg\" lies outside the range the model allows, [30 deg, 60 deg]"),
+        ("[params]\nwedge_angel = \"40 deg\"\n", "[params] wedge_angel: the model has no such parameter; it has"),
+        ("[params]\nside_bearing_clearance = \"4 kN\"\n", "[params] side_bearing_clearance = \"4 kN\": 4 kN is not in units of m"),
+        ("[params]\nspeed = \"20 m/s\"\n", "[params] speed: is set by the case (--speed, --disturbance)"),
+        ("model = \"constant-contact\"\n[params]\n", "written for model `constant-contact`, but the run's model is `empty`; add `--model constant-contact`"),
+        ("[params\n", "not a valid TOML file"),
+    ];
+    for (k, (text, expected)) in cases.iter().enumerate() {
+        let file = dir.join(format!("bad{k}.toml"));
+        fs::write(&file, text).unwrap();
+        let out_dir = dir.join(format!("out{k}"));
+        let out = wagon(&[
+            "hunting",
+            "--params",
+            file.to_str().unwrap(),
+            "--duration",
+            "0.05s",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert_refused(&out, expected);
+        assert!(
+            stderr(&out).contains(&format!("bad{k}.toml")),
+            "{}",
+            stderr(&out)
+        );
+        assert!(
+            !out_dir.exists(),
+            "a refused run wrote {}",
+            out_dir.display()
+        );
+    }
+    let missing = wagon(&[
+        "hunting",
+        "--params",
+        "no/such/file.toml",
+        "--duration",
+        "0.05s",
+    ]);
+    assert_refused(&missing, "cannot read the parameter file no/such/file.toml");
+    // --set is checked against the declared ranges too.
+    let out = wagon(&[
+        "hunting",
+        "--set",
+        "wedge_angle=70deg",
+        "--duration",
+        "0.05s",
+        "--out",
+        dir.join("set").to_str().unwrap(),
+    ]);
+    assert_refused(&out, "--set wedge_angle=70deg: parameter `wedge_angle`");
+    assert_refused(&out, "lies outside its range [30 deg, 60 deg]");
+    for d in [by_name, by_file, dir] {
+        fs::remove_dir_all(d).ok();
+    }
+}

@@ -548,6 +548,8 @@ fn tidy(tokens: TokenStream) -> String {
         .replace(" / ", "/")
         .replace(" ^ ", "^")
         .replace(" ,", ",")
+        .replace("[- ", "[-")
+        .replace(", - ", ", -")
 }
 
 /// A field name followed by `:`, for the blocks of bodies and elements.

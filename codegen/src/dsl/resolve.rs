@@ -255,6 +255,11 @@ fn params(model: &ast::Model) -> syn::Result<Vec<ir::Param>> {
             written: decl.written.clone(),
             doc: decl.doc.clone(),
             bounds,
+            bounds_written: decl
+                .bounds
+                .as_ref()
+                .map(|b| b.written.clone())
+                .unwrap_or_default(),
         });
     }
     errors.finish()?;

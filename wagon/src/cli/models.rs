@@ -2,7 +2,6 @@
 //! with units and ranges) and the parameter-file variants (what each sets).
 
 use super::CliError;
-use crate::parameter_file::format_si;
 use crate::vehicle::{vehicles, HuntingVehicle};
 use serde::Serialize;
 
@@ -21,8 +20,12 @@ pub struct ParameterInfo {
     pub unit: &'static str,
     /// The value this model or variant runs with (SI).
     pub value: f64,
+    /// The compiled model's default as it writes it (`45 deg`).
+    pub default: &'static str,
     /// The interval `--set` and `--params` may give it (SI), if declared.
     pub range: Option<(f64, f64)>,
+    /// The interval as the model writes it (`[30 deg, 60 deg]`).
+    pub range_as_written: &'static str,
 }
 
 /// One model or variant as listed.
@@ -49,15 +52,18 @@ pub fn list() -> Result<Vec<ModelInfo>, CliError> {
         let wagon = entry.build().map_err(CliError::Failed)?;
         let wagon: &dyn HuntingVehicle = wagon.as_ref();
         let ranges = wagon.parameter_ranges();
+        let (written, ranges_written) = wagon.parameters_as_written();
         let parameters = wagon
             .parameters()
             .into_iter()
-            .zip(ranges)
-            .map(|((name, unit, value), range)| ParameterInfo {
+            .enumerate()
+            .map(|(i, (name, unit, value))| ParameterInfo {
                 name,
                 unit,
                 value,
-                range: *range,
+                default: written[i],
+                range: ranges[i],
+                range_as_written: ranges_written[i],
             })
             .collect();
         let coordinates = (0..wagon.n_states())
@@ -97,34 +103,49 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             m.name, m.degrees_of_freedom, m.states, m.jacobian_nonzeros, m.description
         );
     }
-    println!("\nParameter-file variants (run without a rebuild; --model NAME):");
+    println!("\nParameter-file variants (--model NAME; they run without a rebuild):");
     for m in models.iter().filter(|m| m.parameter_file.is_some()) {
         let sets: Vec<String> = m.sets.iter().map(|(n, v)| format!("{n} = {v}")).collect();
         println!(
-            "  {:<18} {}: {} over `{}` ({})",
+            "  {:<18} {} over `{}`\n  {:<18} {}: {}",
             m.name,
-            m.parameter_file.as_deref().unwrap_or_default(),
             m.description,
             m.compiled_model,
+            "",
+            m.parameter_file.as_deref().unwrap_or_default(),
             sets.join(", ")
         );
     }
-    for m in models.iter().filter(|m| m.parameter_file.is_none()) {
+    let compiled: Vec<&ModelInfo> = models
+        .iter()
+        .filter(|m| m.parameter_file.is_none())
+        .collect();
+    let same = |a: &ModelInfo, b: &ModelInfo| {
+        a.parameters.len() == b.parameters.len()
+            && a.parameters.iter().zip(&b.parameters).all(|(p, q)| {
+                (p.name, p.default, p.range_as_written) == (q.name, q.default, q.range_as_written)
+            })
+    };
+    for (k, m) in compiled.iter().enumerate() {
+        if let Some(first) = compiled[..k].iter().find(|f| same(f, m)) {
+            println!("\n{} parameters: those of {}", m.name, first.name);
+            continue;
+        }
         println!(
-            "\n{} parameters (--set NAME=VALUE, --params FILE.toml; SI, angles in rad):",
+            "\n{} parameters (--set NAME=VALUE, --params FILE.toml):",
             m.name
         );
-        println!("  {:<28} {:>16}  range", "name", "default");
+        println!(
+            "  {:<28} {:>14}  {:<22} SI unit",
+            "name", "default", "range"
+        );
         for p in &m.parameters {
-            let range = match p.range {
-                Some((lo, hi)) => format!("[{}, {}]", format_si(lo, p.unit), format_si(hi, p.unit)),
-                None => "any".to_string(),
+            let range = if p.range_as_written.is_empty() {
+                "any"
+            } else {
+                p.range_as_written
             };
-            println!(
-                "  {:<28} {:>16}  {range}",
-                p.name,
-                format_si(p.value, p.unit)
-            );
+            println!("  {:<28} {:>14}  {range:<22} {}", p.name, p.default, p.unit);
         }
     }
     Ok(())
