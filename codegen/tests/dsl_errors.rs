@@ -387,3 +387,22 @@ case!(
     parameter_range_without_brackets,
     edit("zeta: 0.1 }", "zeta: 0.1 in 0 .. 1 }")
 );
+
+// Named constants (`const name = value;`).
+case!(
+    constant_using_a_parameter,
+    format!("{BASE}const stiff = 2 * kc;")
+);
+case!(
+    constant_named_like_a_parameter,
+    format!("{BASE}const kc = 1 MN/m;")
+);
+case!(
+    constant_declared_twice,
+    format!("{BASE}const a = 1 m; const a = 2 m;")
+);
+case!(
+    constant_inside_a_template,
+    format!("{BASE}template t1(x: length) {{ const a = 1 m; }}")
+);
+case!(constant_named_like_a_unit, format!("{BASE}const mm = 1 m;"));

@@ -666,3 +666,55 @@ fn an_oblique_joint_axis_is_normalised() {
     assert!(close(length, 1.0) && h.axis[1] == 0.0 && close(h.axis[0], h.axis[2]));
     assert_eq!((c(&h.initial), c(&h.initial_rate)), (0.0, 0.0));
 }
+
+#[test]
+fn named_constants_stand_for_their_values_everywhere() {
+    // Written with constants, including one built from another, used in a
+    // body, in a template and in a contact field: the same IR as with the
+    // numbers written out.
+    let with_consts = parse(quote! {
+        pub struct Frames;
+        params { kc: 58 MN/m }
+        const half_centre_distance = 4.325 m;
+        const wheelbase = 1.85 m;
+        const axle_offset = wheelbase / 2;
+        const gap = 1 mm;
+        body frame: fixed at (half_centre_distance, 0, 0) {
+            marker seat at (axle_offset, 0, 0);
+        }
+        template block(b: end) {
+            body block {
+                mass: 10 kg,
+                inertia: (1, 1, 1) kg m2,
+                at: (b * half_centre_distance + axle_offset, 0, 0.5 m),
+                marker p at (0, 0, 0);
+            }
+            contact floor: point_plane(block.[p] -> frame.seat) {
+                preset: axle_box_side_frame, kc: kc, clearance: gap,
+            }
+        }
+        instance front = block(front);
+    });
+    let written_out = parse(quote! {
+        pub struct Frames;
+        params { kc: 58 MN/m }
+        body frame: fixed at (4.325 m, 0, 0) {
+            marker seat at (1.85 m / 2, 0, 0);
+        }
+        template block(b: end) {
+            body block {
+                mass: 10 kg,
+                inertia: (1, 1, 1) kg m2,
+                at: (b * 4.325 m + 1.85 m / 2, 0, 0.5 m),
+                marker p at (0, 0, 0);
+            }
+            contact floor: point_plane(block.[p] -> frame.seat) {
+                preset: axle_box_side_frame, kc: kc, clearance: 1 mm,
+            }
+        }
+        instance front = block(front);
+    });
+    assert_eq!(with_consts, written_out);
+    let block = &with_consts.bodies[with_consts.body_index("front.block").unwrap()];
+    assert!(close(c(&block.position[0]), 4.325 + 0.925));
+}

@@ -210,64 +210,79 @@ macro_rules! freight_wagon {
                 /// equilibrium (`Wagon::settle`); zero in every run (SPEC section 2).
                 settling_damping: 0 N s/m in [0 N s/m, 1e8 N s/m],
             }
+            // Layout (SPEC section 1 and Table 2.1; the wedge as on the rig).
+            /// Half the distance between the bogie centres.
+            const half_centre_distance = 4.325 m;
+            /// Half a bogie's wheelbase.
+            const half_wheelbase = 0.925 m;
+            /// Lateral position of the side frames, their nests and the axle boxes.
+            const side_frame_y = 0.978 m;
+            /// Longitudinal offset of a wedge's c.g. from its bogie's centre.
+            const wedge_x = 0.335 m;
+            /// A third of the wedge's 0.2 m faces: its c.g. from the vertical face and from the bottom.
+            const wedge_centroid = 0.2 m / 3;
+            /// Height of the centre plate's face above the rail top (SPEC section 7).
+            const centre_plate_height = 0.806 m;
+            /// Nominal rolling radius r0, the wheelsets' c.g. height.
+            const wheel_radius = 0.475 m;
             body ground {
                 // Track markers at the nominal axle height over each wheelset.
-                marker rail_front_front at (4.325 m + 0.925 m, 0, 0.475 m);
-                marker rail_rear_front at (4.325 m - 0.925 m, 0, 0.475 m);
-                marker rail_front_rear at (-4.325 m + 0.925 m, 0, 0.475 m);
-                marker rail_rear_rear at (-4.325 m - 0.925 m, 0, 0.475 m);
+                marker rail_front_front at (half_centre_distance + half_wheelbase, 0, wheel_radius);
+                marker rail_rear_front at (half_centre_distance - half_wheelbase, 0, wheel_radius);
+                marker rail_front_rear at (-half_centre_distance + half_wheelbase, 0, wheel_radius);
+                marker rail_rear_rear at (-half_centre_distance - half_wheelbase, 0, wheel_radius);
             }
             body car_body {
                 mass: car_body_mass,
                 inertia: (car_body_inertia_roll, car_body_inertia_pitch, car_body_inertia_yaw),
                 at: (0, 0, car_body_height),
-                // Centre plates: four points on the face (radius 0.14 m, near its edge) 0.806 m
+                // Centre plates: four points on the face (radius 0.14 m, near its edge) centre_plate_height
                 // above the rail top, four on the rim (radius 0.15 m) at half the
                 // bowl's 30 mm depth; side bearing pads at y = +-0.762 m.
-                marker face_1_front at (4.325 m + centre_plate_face_radius, 0, 0.806 m - car_body_height);
-                marker face_2_front at (4.325 m - centre_plate_face_radius, 0, 0.806 m - car_body_height);
-                marker face_3_front at (4.325 m, centre_plate_face_radius, 0.806 m - car_body_height);
-                marker face_4_front at (4.325 m, -centre_plate_face_radius, 0.806 m - car_body_height);
-                marker rim_1_front at (4.325 m + 0.15 m, 0, 0.821 m - car_body_height);
-                marker rim_2_front at (4.325 m - 0.15 m, 0, 0.821 m - car_body_height);
-                marker rim_3_front at (4.325 m, 0.15 m, 0.821 m - car_body_height);
-                marker rim_4_front at (4.325 m, -0.15 m, 0.821 m - car_body_height);
-                marker pad_left_front at (4.325 m, 0.762 m, 0.806 m - car_body_height);
-                marker pad_right_front at (4.325 m, -0.762 m, 0.806 m - car_body_height);
-                marker face_1_rear at (-4.325 m + centre_plate_face_radius, 0, 0.806 m - car_body_height);
-                marker face_2_rear at (-4.325 m - centre_plate_face_radius, 0, 0.806 m - car_body_height);
-                marker face_3_rear at (-4.325 m, centre_plate_face_radius, 0.806 m - car_body_height);
-                marker face_4_rear at (-4.325 m, -centre_plate_face_radius, 0.806 m - car_body_height);
-                marker rim_1_rear at (-4.325 m + 0.15 m, 0, 0.821 m - car_body_height);
-                marker rim_2_rear at (-4.325 m - 0.15 m, 0, 0.821 m - car_body_height);
-                marker rim_3_rear at (-4.325 m, 0.15 m, 0.821 m - car_body_height);
-                marker rim_4_rear at (-4.325 m, -0.15 m, 0.821 m - car_body_height);
-                marker pad_left_rear at (-4.325 m, 0.762 m, 0.806 m - car_body_height);
-                marker pad_right_rear at (-4.325 m, -0.762 m, 0.806 m - car_body_height);
+                marker face_1_front at (half_centre_distance + centre_plate_face_radius, 0, centre_plate_height - car_body_height);
+                marker face_2_front at (half_centre_distance - centre_plate_face_radius, 0, centre_plate_height - car_body_height);
+                marker face_3_front at (half_centre_distance, centre_plate_face_radius, centre_plate_height - car_body_height);
+                marker face_4_front at (half_centre_distance, -centre_plate_face_radius, centre_plate_height - car_body_height);
+                marker rim_1_front at (half_centre_distance + 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_2_front at (half_centre_distance - 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_3_front at (half_centre_distance, 0.15 m, 0.821 m - car_body_height);
+                marker rim_4_front at (half_centre_distance, -0.15 m, 0.821 m - car_body_height);
+                marker pad_left_front at (half_centre_distance, 0.762 m, centre_plate_height - car_body_height);
+                marker pad_right_front at (half_centre_distance, -0.762 m, centre_plate_height - car_body_height);
+                marker face_1_rear at (-half_centre_distance + centre_plate_face_radius, 0, centre_plate_height - car_body_height);
+                marker face_2_rear at (-half_centre_distance - centre_plate_face_radius, 0, centre_plate_height - car_body_height);
+                marker face_3_rear at (-half_centre_distance, centre_plate_face_radius, centre_plate_height - car_body_height);
+                marker face_4_rear at (-half_centre_distance, -centre_plate_face_radius, centre_plate_height - car_body_height);
+                marker rim_1_rear at (-half_centre_distance + 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_2_rear at (-half_centre_distance - 0.15 m, 0, 0.821 m - car_body_height);
+                marker rim_3_rear at (-half_centre_distance, 0.15 m, 0.821 m - car_body_height);
+                marker rim_4_rear at (-half_centre_distance, -0.15 m, 0.821 m - car_body_height);
+                marker pad_left_rear at (-half_centre_distance, 0.762 m, centre_plate_height - car_body_height);
+                marker pad_right_rear at (-half_centre_distance, -0.762 m, centre_plate_height - car_body_height);
             }
             template wedge(b: end, s: side, e: end) {
                 body wedge {
                     mass: 21.6 kg,
                     inertia: (0.08, 0.103, 0.102) kg m2,
-                    at: (b * 4.325 m + e * 0.335 m, s * 0.978 m, 0.567 m),
-                    marker bottom at (0, 0, -0.2 m / 3);
+                    at: (b * half_centre_distance + e * wedge_x, s * side_frame_y, 0.567 m),
+                    marker bottom at (0, 0, -wedge_centroid);
                     // A: vertical face, 10 mm in from its corners.
-                    marker a1 at (e * 0.2 m / 3, wedge_face_half_width, 0.4 m / 3 - 0.01 m);
-                    marker a2 at (e * 0.2 m / 3, -wedge_face_half_width, 0.4 m / 3 - 0.01 m);
-                    marker a3 at (e * 0.2 m / 3, wedge_face_half_width, 0.01 m - 0.2 m / 3);
-                    marker a4 at (e * 0.2 m / 3, -wedge_face_half_width, 0.01 m - 0.2 m / 3);
+                    marker a1 at (e * wedge_centroid, wedge_face_half_width, 0.4 m / 3 - 0.01 m);
+                    marker a2 at (e * wedge_centroid, -wedge_face_half_width, 0.4 m / 3 - 0.01 m);
+                    marker a3 at (e * wedge_centroid, wedge_face_half_width, 0.01 m - wedge_centroid);
+                    marker a4 at (e * wedge_centroid, -wedge_face_half_width, 0.01 m - wedge_centroid);
                     // B: inclined face at 10 % and 90 % of its height, at
                     // `wedge_angle` from the vertical face (it turns about its
                     // upper edge; at 45 deg the face runs corner to corner).
-                    marker b1 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.02 m);
-                    marker b2 at (e * (0.2 m / 3 - 0.02 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.02 m);
-                    marker b3 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.18 m);
-                    marker b4 at (e * (0.2 m / 3 - 0.18 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.18 m);
+                    marker b1 at (e * (wedge_centroid - 0.02 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.02 m);
+                    marker b2 at (e * (wedge_centroid - 0.02 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.02 m);
+                    marker b3 at (e * (wedge_centroid - 0.18 m * tan(wedge_angle)), wedge_face_half_width, 0.4 m / 3 - 0.18 m);
+                    marker b4 at (e * (wedge_centroid - 0.18 m * tan(wedge_angle)), -wedge_face_half_width, 0.4 m / 3 - 0.18 m);
                     // C: side walls, two points each.
-                    marker c1 at (e * (0.2 m / 3 - 0.04 m), 0.07 m, 0.12 m - 0.2 m / 3);
-                    marker c2 at (e * (0.2 m / 3 - 0.12 m), 0.07 m, 0.04 m - 0.2 m / 3);
-                    marker c3 at (e * (0.2 m / 3 - 0.04 m), -0.07 m, 0.12 m - 0.2 m / 3);
-                    marker c4 at (e * (0.2 m / 3 - 0.12 m), -0.07 m, 0.04 m - 0.2 m / 3);
+                    marker c1 at (e * (wedge_centroid - 0.04 m), 0.07 m, 0.12 m - wedge_centroid);
+                    marker c2 at (e * (wedge_centroid - 0.12 m), 0.07 m, 0.04 m - wedge_centroid);
+                    marker c3 at (e * (wedge_centroid - 0.04 m), -0.07 m, 0.12 m - wedge_centroid);
+                    marker c4 at (e * (wedge_centroid - 0.12 m), -0.07 m, 0.04 m - wedge_centroid);
                 }
                 // Wedge spring set (Table 2.2).
                 spring seat: bushing(side_frame[s].seat[e] -> wedge.bottom) {
@@ -317,113 +332,113 @@ macro_rules! freight_wagon {
                 body wheelset_front {
                     mass: 1500 kg,
                     inertia: (925, 200, 925) kg m2,
-                    at: (b * 4.325 m + 0.925 m, 0, 0.475 m),
-                    joint: free(z, x, y) spin speed / 0.475 m,
+                    at: (b * half_centre_distance + half_wheelbase, 0, wheel_radius),
+                    joint: free(z, x, y) spin speed / wheel_radius,
                     marker axle at (0, 0, 0) unspun;
                     // Axle box (left): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_left_aft_outer at (-0.13 m, 0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_left_outer at (0, 0.978 m + 0.12 m, 0) unspun;
-                    marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
+                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, side_frame_y, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, side_frame_y, 0.1 m) unspun;
+                    marker axle_box_left_fore_inner at (0.13 m, side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_left_fore_outer at (0.13 m, side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_inner at (-0.13 m, side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_outer at (-0.13 m, side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_left_outer at (0, side_frame_y + 0.12 m, 0) unspun;
+                    marker axle_box_left_inner at (0, side_frame_y - 0.12 m, 0) unspun;
                     // Axle box (right): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_right_aft_outer at (-0.13 m, -0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_right_outer at (0, -0.978 m - 0.12 m, 0) unspun;
-                    marker axle_box_right_inner at (0, -0.978 m + 0.12 m, 0) unspun;
+                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -side_frame_y, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -side_frame_y, 0.1 m) unspun;
+                    marker axle_box_right_fore_inner at (0.13 m, -side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_right_fore_outer at (0.13 m, -side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_inner at (-0.13 m, -side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_outer at (-0.13 m, -side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_right_outer at (0, -side_frame_y - 0.12 m, 0) unspun;
+                    marker axle_box_right_inner at (0, -side_frame_y + 0.12 m, 0) unspun;
                 }
                 body wheelset_rear {
                     mass: 1500 kg,
                     inertia: (925, 200, 925) kg m2,
-                    at: (b * 4.325 m - 0.925 m, 0, 0.475 m),
-                    joint: free(z, x, y) spin speed / 0.475 m,
+                    at: (b * half_centre_distance - half_wheelbase, 0, wheel_radius),
+                    joint: free(z, x, y) spin speed / wheel_radius,
                     marker axle at (0, 0, 0) unspun;
                     // Axle box (left): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, 0.978 m, 0.1 m) unspun;
-                    marker axle_box_left_fore_inner at (0.13 m, 0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_left_fore_outer at (0.13 m, 0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_left_aft_inner at (-0.13 m, 0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_left_aft_outer at (-0.13 m, 0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_left_outer at (0, 0.978 m + 0.12 m, 0) unspun;
-                    marker axle_box_left_inner at (0, 0.978 m - 0.12 m, 0) unspun;
+                    marker axle_box_left_crown_fore at (axle_box_crown_half_spacing, side_frame_y, 0.1 m) unspun;
+                    marker axle_box_left_crown_aft at (-axle_box_crown_half_spacing, side_frame_y, 0.1 m) unspun;
+                    marker axle_box_left_fore_inner at (0.13 m, side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_left_fore_outer at (0.13 m, side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_inner at (-0.13 m, side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_left_aft_outer at (-0.13 m, side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_left_outer at (0, side_frame_y + 0.12 m, 0) unspun;
+                    marker axle_box_left_inner at (0, side_frame_y - 0.12 m, 0) unspun;
                     // Axle box (right): crown edges (roof contact), the corners of
                     // its fore and aft faces (pedestal jaws), its outer and inner faces.
-                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -0.978 m, 0.1 m) unspun;
-                    marker axle_box_right_fore_inner at (0.13 m, -0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_right_fore_outer at (0.13 m, -0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_right_aft_inner at (-0.13 m, -0.978 m + 0.1 m, 0) unspun;
-                    marker axle_box_right_aft_outer at (-0.13 m, -0.978 m - 0.1 m, 0) unspun;
-                    marker axle_box_right_outer at (0, -0.978 m - 0.12 m, 0) unspun;
-                    marker axle_box_right_inner at (0, -0.978 m + 0.12 m, 0) unspun;
+                    marker axle_box_right_crown_fore at (axle_box_crown_half_spacing, -side_frame_y, 0.1 m) unspun;
+                    marker axle_box_right_crown_aft at (-axle_box_crown_half_spacing, -side_frame_y, 0.1 m) unspun;
+                    marker axle_box_right_fore_inner at (0.13 m, -side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_right_fore_outer at (0.13 m, -side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_inner at (-0.13 m, -side_frame_y + 0.1 m, 0) unspun;
+                    marker axle_box_right_aft_outer at (-0.13 m, -side_frame_y - 0.1 m, 0) unspun;
+                    marker axle_box_right_outer at (0, -side_frame_y - 0.12 m, 0) unspun;
+                    marker axle_box_right_inner at (0, -side_frame_y + 0.12 m, 0) unspun;
                 }
                 element rails_front: wheel_rail(ground.rail_front[b] -> wheelset_front.axle) {
                     params: (speed, irregularity_amplitude, irregularity_wavelength, irregularity_start,
-                        b * 4.325 m + 0.925 m),
+                        b * half_centre_distance + half_wheelbase),
                 }
                 element rails_rear: wheel_rail(ground.rail_rear[b] -> wheelset_rear.axle) {
                     params: (speed, irregularity_amplitude, irregularity_wavelength, irregularity_start,
-                        b * 4.325 m - 0.925 m),
+                        b * half_centre_distance - half_wheelbase),
                 }
                 body side_frame_left {
                     mass: 526.3 kg,
                     inertia: (13.6, 175, 161.8) kg m2,
-                    at: (b * 4.325 m, 0.978 m, 0.480 m),
-                    marker column_front at (0.335 m + 0.2 m / 3, 0, 0.087 m) rotated (0, -90 deg, 0);
-                    marker column_rear at (-0.335 m - 0.2 m / 3, 0, 0.087 m) rotated (0, 90 deg, 0);
-                    marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
-                    marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
+                    at: (b * half_centre_distance, side_frame_y, 0.480 m),
+                    marker column_front at (wedge_x + wedge_centroid, 0, 0.087 m) rotated (0, -90 deg, 0);
+                    marker column_rear at (-wedge_x - wedge_centroid, 0, 0.087 m) rotated (0, 90 deg, 0);
+                    marker seat_front at (wedge_x, 0, 0.087 m - wedge_centroid);
+                    marker seat_rear at (-wedge_x, 0, 0.087 m - wedge_centroid);
                     marker nest at (0, 0, 0.071 m);
                     // The bogie centre, where a cross brace would join the frames.
-                    marker brace at (0, -0.978 m, 0);
+                    marker brace at (0, -side_frame_y, 0);
                     // Pedestal roofs over the axle boxes, normal down.
-                    marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
-                    marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    marker roof_front at (half_wheelbase, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    marker roof_rear at (-half_wheelbase, 0, 0.095 m) rotated (180 deg, 0, 0);
                     // Pedestal jaws fore and aft of each box and the lateral stops
                     // beside it, at the axle's height, normals toward the box.
-                    marker jaw_fore_front at (0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
-                    marker jaw_aft_front at (0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
-                    marker stop_outer_front at (0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
-                    marker stop_inner_front at (0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
-                    marker jaw_fore_rear at (-0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
-                    marker jaw_aft_rear at (-0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
-                    marker stop_outer_rear at (-0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
-                    marker stop_inner_rear at (-0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker jaw_fore_front at (half_wheelbase + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_front at (half_wheelbase - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_front at (half_wheelbase, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker stop_inner_front at (half_wheelbase, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker jaw_fore_rear at (-half_wheelbase + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_rear at (-half_wheelbase - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_rear at (-half_wheelbase, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker stop_inner_rear at (-half_wheelbase, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
                 }
                 body side_frame_right {
                     mass: 526.3 kg,
                     inertia: (13.6, 175, 161.8) kg m2,
-                    at: (b * 4.325 m, -0.978 m, 0.480 m),
-                    marker column_front at (0.335 m + 0.2 m / 3, 0, 0.087 m) rotated (0, -90 deg, 0);
-                    marker column_rear at (-0.335 m - 0.2 m / 3, 0, 0.087 m) rotated (0, 90 deg, 0);
-                    marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
-                    marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
+                    at: (b * half_centre_distance, -side_frame_y, 0.480 m),
+                    marker column_front at (wedge_x + wedge_centroid, 0, 0.087 m) rotated (0, -90 deg, 0);
+                    marker column_rear at (-wedge_x - wedge_centroid, 0, 0.087 m) rotated (0, 90 deg, 0);
+                    marker seat_front at (wedge_x, 0, 0.087 m - wedge_centroid);
+                    marker seat_rear at (-wedge_x, 0, 0.087 m - wedge_centroid);
                     marker nest at (0, 0, 0.071 m);
-                    marker brace at (0, 0.978 m, 0);
+                    marker brace at (0, side_frame_y, 0);
                     // Pedestal roofs over the axle boxes, normal down.
-                    marker roof_front at (0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
-                    marker roof_rear at (-0.925 m, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    marker roof_front at (half_wheelbase, 0, 0.095 m) rotated (180 deg, 0, 0);
+                    marker roof_rear at (-half_wheelbase, 0, 0.095 m) rotated (180 deg, 0, 0);
                     // Pedestal jaws fore and aft of each box and the lateral stops
                     // beside it, at the axle's height, normals toward the box.
-                    marker jaw_fore_front at (0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
-                    marker jaw_aft_front at (0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
-                    marker stop_outer_front at (0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
-                    marker stop_inner_front at (0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
-                    marker jaw_fore_rear at (-0.925 m + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
-                    marker jaw_aft_rear at (-0.925 m - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
-                    marker stop_outer_rear at (-0.925 m, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
-                    marker stop_inner_rear at (-0.925 m, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker jaw_fore_front at (half_wheelbase + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_front at (half_wheelbase - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_front at (half_wheelbase, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker stop_inner_front at (half_wheelbase, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
+                    marker jaw_fore_rear at (-half_wheelbase + 0.13 m, 0, -0.005 m) rotated (0, -90 deg, 0);
+                    marker jaw_aft_rear at (-half_wheelbase - 0.13 m, 0, -0.005 m) rotated (0, 90 deg, 0);
+                    marker stop_outer_rear at (-half_wheelbase, -0.12 m, -0.005 m) rotated (-90 deg, 0, 0);
+                    marker stop_inner_rear at (-half_wheelbase, 0.12 m, -0.005 m) rotated (90 deg, 0, 0);
                 }
                 spring brace: bushing(side_frame_left.brace -> side_frame_right.brace) {
                     k: (side_frame_brace_stiffness, 0, 0, 0, 0, 0),
@@ -435,22 +450,22 @@ macro_rules! freight_wagon {
                 body bolster {
                     mass: 596 kg,
                     inertia: (323, 7.25, 326.3) kg m2,
-                    at: (b * 4.325 m, 0, 0.701 m),
-                    marker slope_left_front at (0.335 m + 0.2 m / 3, 0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 90 deg + wedge_angle, 0);
-                    marker slope_left_rear at (-0.335 m - 0.2 m / 3, 0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -90 deg - wedge_angle, 0);
-                    marker slope_right_front at (0.335 m + 0.2 m / 3, -0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 90 deg + wedge_angle, 0);
-                    marker slope_right_rear at (-0.335 m - 0.2 m / 3, -0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -90 deg - wedge_angle, 0);
-                    marker wall_plus_left_front at (0.335 m, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
-                    marker wall_minus_left_front at (0.335 m, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
-                    marker wall_plus_left_rear at (-0.335 m, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
-                    marker wall_minus_left_rear at (-0.335 m, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
-                    marker wall_plus_right_front at (0.335 m, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
-                    marker wall_minus_right_front at (0.335 m, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
-                    marker wall_plus_right_rear at (-0.335 m, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
-                    marker wall_minus_right_rear at (-0.335 m, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
-                    marker nest_left at (0, 0.978 m, -0.15 m);
-                    marker nest_right at (0, -0.978 m, -0.15 m);
-                    // Centre bowl: bearing face 0.806 m above the rail top, its
+                    at: (b * half_centre_distance, 0, 0.701 m),
+                    marker slope_left_front at (wedge_x + wedge_centroid, side_frame_y, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 90 deg + wedge_angle, 0);
+                    marker slope_left_rear at (-wedge_x - wedge_centroid, side_frame_y, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -90 deg - wedge_angle, 0);
+                    marker slope_right_front at (wedge_x + wedge_centroid, -side_frame_y, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 90 deg + wedge_angle, 0);
+                    marker slope_right_rear at (-wedge_x - wedge_centroid, -side_frame_y, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -90 deg - wedge_angle, 0);
+                    marker wall_plus_left_front at (wedge_x, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
+                    marker wall_minus_left_front at (wedge_x, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
+                    marker wall_plus_left_rear at (-wedge_x, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
+                    marker wall_minus_left_rear at (-wedge_x, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
+                    marker wall_plus_right_front at (wedge_x, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
+                    marker wall_minus_right_front at (wedge_x, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
+                    marker wall_plus_right_rear at (-wedge_x, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
+                    marker wall_minus_right_rear at (-wedge_x, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
+                    marker nest_left at (0, side_frame_y, -0.15 m);
+                    marker nest_right at (0, -side_frame_y, -0.15 m);
+                    // Centre bowl: bearing face centre_plate_height above the rail top, its
                     // wall (normals inward) at radius 0.15 m; side bearings level
                     // with the face (the 4 mm gap is the contacts' clearance).
                     marker bowl at (0, 0, 0.105 m);

@@ -47,6 +47,8 @@ pub struct Model {
 
 pub enum Item {
     Params(Vec<ParamDecl>),
+    /// `const name = value;`: a named constant, substituted where it is used.
+    Const(ConstDecl),
     Gravity(Value),
     /// `reference: moving (x, y, z);` (translation of the reference frame).
     Reference(Value),
@@ -55,6 +57,11 @@ pub enum Item {
     Template(TemplateDecl),
     Instance(InstanceDecl),
     Output(OutputDecl),
+}
+
+pub struct ConstDecl {
+    pub name: Ident,
+    pub value: Expr,
 }
 
 pub struct ParamDecl {
@@ -398,7 +405,7 @@ impl Parse for Model {
 }
 
 const TOP_ITEMS: &str =
-    "params, gravity, reference, body, spring, contact, element, template, instance or output";
+    "params, const, gravity, reference, body, spring, contact, element, template, instance or output";
 const TEMPLATE_ITEMS: &str = "body, spring, contact, element, instance or output";
 
 fn parse_items(input: ParseStream, in_template: bool) -> syn::Result<Vec<Item>> {
@@ -411,6 +418,23 @@ fn parse_items(input: ParseStream, in_template: bool) -> syn::Result<Vec<Item>> 
         } else {
             TOP_ITEMS
         };
+        if input.peek(Token![const]) {
+            let keyword: Token![const] = input.parse()?;
+            if in_template {
+                return Err(syn::Error::new(
+                    keyword.span,
+                    "`const` belongs at the top of the model, not inside a template",
+                ));
+            }
+            let name: Ident = input.parse().map_err(|e| {
+                syn::Error::new(e.span(), "a constant is written `const name = value;`, e.g. `const half_centre_distance = 4.325 m;`")
+            })?;
+            input.parse::<Token![=]>()?;
+            let value = parse_expr(input)?;
+            input.parse::<Token![;]>()?;
+            items.push(Item::Const(ConstDecl { name, value }));
+            continue;
+        }
         let keyword: Ident = input
             .parse()
             .map_err(|e| syn::Error::new(e.span(), format!("expected an item: {expected}")))?;

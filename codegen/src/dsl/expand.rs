@@ -58,6 +58,8 @@ struct Scope<'a> {
     /// Names declared in this template (bodies, elements, instances).
     locals: HashSet<String>,
     bindings: HashMap<String, Binding>,
+    /// The model's named constants (`const`), seen from every template.
+    consts: &'a HashMap<String, Expr>,
     template: Option<String>,
     origin: Vec<(String, Span)>,
 }
@@ -136,7 +138,10 @@ impl Scope<'_> {
                     range: e.range(),
                 },
                 Some(Binding::Value(v)) => v.clone(),
-                None => e.clone(),
+                None => match self.consts.get(&id.to_string()) {
+                    Some(v) => v.clone(),
+                    None => e.clone(),
+                },
             },
             Expr::Number { .. } => e.clone(),
             Expr::Field { target, field } => Expr::Field {
@@ -350,11 +355,13 @@ pub fn expand(model: &Model, lower: &Lowerer) -> syn::Result<Flat> {
             }
         }
     }
+    let consts = ex.consts(model);
     let top = Scope {
         parent: None,
         prefix: String::new(),
         locals: HashSet::new(),
         bindings: HashMap::new(),
+        consts: &consts,
         template: None,
         origin: Vec::new(),
     };
@@ -516,9 +523,67 @@ impl Expander<'_> {
                         self.items(&template.items, &inner);
                     }
                 }
-                Item::Params(_) | Item::Gravity(_) | Item::Reference(_) | Item::Template(_) => {}
+                Item::Params(_)
+                | Item::Const(_)
+                | Item::Gravity(_)
+                | Item::Reference(_)
+                | Item::Template(_) => {}
             }
         }
+    }
+
+    /// The model's `const`s in order, each value with the earlier ones
+    /// substituted; a name taken already, or a value that is not a
+    /// constant, is an error.
+    fn consts(&mut self, model: &Model) -> HashMap<String, Expr> {
+        let mut consts: HashMap<String, Expr> = HashMap::new();
+        let mut spans: HashMap<String, Span> = HashMap::new();
+        for item in &model.items {
+            let Item::Const(c) = item else { continue };
+            let name = c.name.to_string();
+            let taken = if let Some(&first) = spans.get(&name) {
+                let mut e = syn::Error::new(
+                    c.name.span(),
+                    format!("duplicate name: a constant `{name}` is already declared"),
+                );
+                e.combine(syn::Error::new(
+                    first,
+                    format!("`{name}` first declared here"),
+                ));
+                Some(e)
+            } else if self.lower.params.iter().any(|p| p.name == name) {
+                Some(syn::Error::new(
+                    c.name.span(),
+                    format!("`{name}` is a parameter already: call the constant differently"),
+                ))
+            } else if super::units::is_unit_word(&name)
+                || RESERVED.contains(&name.as_str())
+                || TAGS.iter().any(|(t, _, _)| *t == name)
+            {
+                Some(syn::Error::new(
+                    c.name.span(),
+                    format!("`{name}` is a unit, a tag or a built-in name: call the constant differently"),
+                ))
+            } else {
+                None
+            };
+            if let Some(e) = taken {
+                self.errors.push(e);
+                continue;
+            }
+            let value = substitute_consts(&c.value, &consts);
+            match self.lower.scalar(&value) {
+                Ok(s) if s.expr.as_const().is_some() => {
+                    spans.insert(name.clone(), c.name.span());
+                    consts.insert(name, value);
+                }
+                Ok(s) => self.errors.push(s.range.error(format!(
+                    "the value of `const {name}` must be a constant (numbers with units, other constants); one that uses parameters or `t` is written where it is used"
+                ))),
+                Err(e) => self.errors.push(e),
+            }
+        }
+        consts
     }
 
     /// The scope of a new instance: arguments checked and bound.
@@ -610,8 +675,28 @@ impl Expander<'_> {
             prefix: name.to_string(),
             locals: locals(&template.items),
             bindings,
+            consts: scope.consts,
             template: Some(tname),
             origin,
         })
+    }
+}
+
+/// `e` with the named constants of `consts` replaced by their values.
+fn substitute_consts(e: &Expr, consts: &HashMap<String, Expr>) -> Expr {
+    let sub = |a: &Expr| Box::new(substitute_consts(a, consts));
+    match e {
+        Expr::Name(id) => consts
+            .get(&id.to_string())
+            .cloned()
+            .unwrap_or_else(|| e.clone()),
+        Expr::Neg(a, r) => Expr::Neg(sub(a), *r),
+        Expr::Binary(op, a, b) => Expr::Binary(*op, sub(a), sub(b)),
+        Expr::Call { func, args, range } => Expr::Call {
+            func: func.clone(),
+            args: args.iter().map(|a| substitute_consts(a, consts)).collect(),
+            range: *range,
+        },
+        Expr::Number { .. } | Expr::Field { .. } | Expr::Sum { .. } => e.clone(),
     }
 }

@@ -12,8 +12,9 @@
 //! params {                                      // run-time parameters (the Params struct)
 //!     /// contact stiffness of the wedge faces  // doc comments become Param::doc
 //!     kc: 58 MN/m,
-//!     zeta: 0.1,
+//!     zeta: 0.1 in [0, 0.5],                    // optional range: set() refuses values outside
 //! }
+//! const half_width = 0.06 m;                    // a named constant, substituted where used
 //! body side_frame: fixed at (0, 0.978 m, 0.480 m) [rotated (rx, ry, rz)] {
 //!     marker column at (0.3 m, 0, 0.1 m) rotated (0, -90 deg, 0);
 //! }
@@ -74,6 +75,24 @@
 //! quantity; any other number without a unit is a plain number. A parameter's
 //! default is a constant (it may be an expression of numbers); its unit is the
 //! one written (`0 N` for a zero force).
+//!
+//! A parameter may declare the interval a study may give it, after its
+//! default: `wedge_angle: 45 deg in [30 deg, 60 deg]`. Both ends are
+//! constants in the default's unit, low below high, the default between
+//! them; the generated `Params::set` refuses a value outside (or not
+//! finite), and `RANGES` lists them (SI).
+//!
+//! `const name = value;` (at the top level, not in a template) names a
+//! constant: numbers with units and earlier constants
+//! (`const axle_offset = wheelbase / 2;`), no parameters or `t`. It stands
+//! for its value wherever the name appears, templates included; a template
+//! parameter of the same name hides it. A constant cannot share a name with
+//! a parameter, a unit, a tag or a built-in name.
+//!
+//! Subexpressions of parameters alone (`tan(wedge_angle)`, `b * 4.325 m +
+//! half_width`) are computed when a parameter changes, not in every rhs call
+//! (`crate::hoist`), so geometry written as parameters costs what the same
+//! numbers as constants do.
 //!
 //! # Bodies and joints
 //!
