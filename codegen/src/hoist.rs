@@ -126,7 +126,7 @@ mod tests {
     fn parameter_only_subexpressions_are_lifted_and_values_kept() {
         let mut g = Graph::new();
         let (x, a, b) = (g.input(1, 0), g.input(P, 0), g.input(P, 1));
-        // tan(a) * x + (a + b) * x^2 + b: two lifted values, `b` stays a leaf.
+        // tan(a) * x + (a + b) * x^2 + b: tan(a) and a + b are lifted, `b` stays a leaf.
         let ta = g.tan(a);
         let s = g.add(a, b);
         let x2 = g.mul(x, x);
