@@ -1,6 +1,6 @@
 //! 10 s of the vertical empty rig (5 mm at 5.47 Hz, zeta = 0.1) at each
 //! contact stiffness of the source's study. Wall time from divan; the steps
-//! and mean step of each run are printed to stderr, so the README's table
+//! and mean step of each run are printed to stderr, so `docs/results.md`'s table
 //! (wall time, steps, mean step per Kc) comes from one `cargo bench` run.
 //! Real time is 10.05 s (10 s driven after the 0.05 s settling phase): a
 //! wall time under 1.005 s is the "10x faster than real time" target.

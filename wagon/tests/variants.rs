@@ -48,9 +48,28 @@ fn all() -> Vec<(VehicleEntry, Box<dyn HuntingVehicle>)> {
         .collect()
 }
 
+/// The state after settling at `speed` and running from `t_settle` to
+/// `t_end` with the leading wheelset pushed `push` aside, recorded in `rec`.
+fn pushed_run(
+    wagon: &mut dyn HuntingVehicle,
+    speed: f64,
+    push: f64,
+    (t_settle, t_end): (f64, f64),
+    rec: &mut Recorder,
+) -> Vec<f64> {
+    wagon.set_speed(speed);
+    let (mut y, _) = wagon.settle(t_settle).expect("settles");
+    y[state_index(wagon, "front.wheelset_front.y")] += push;
+    Park::new(wagon.solver_options())
+        .integrate(wagon, t_settle, t_end, &mut y, rec)
+        .expect("runs");
+    y
+}
+
 #[test]
 fn the_registry_holds_the_compiled_models_and_the_variant_files() {
-    let names: Vec<&str> = all().iter().map(|(e, _)| e.name).collect();
+    let all = all();
+    let names: Vec<&str> = all.iter().map(|(e, _)| e.name).collect();
     assert_eq!(
         names,
         [
@@ -62,14 +81,17 @@ fn the_registry_holds_the_compiled_models_and_the_variant_files() {
         ]
     );
     // A variant runs its compiled model with the file's values (SI).
-    let (_, loaded) = all().into_iter().find(|(e, _)| e.name == "loaded").unwrap();
-    assert_eq!(parameter(loaded.as_ref(), "car_body_mass"), 70_400.0);
-    assert_eq!(parameter(loaded.as_ref(), "car_body_height"), 2.26);
-    let (_, wedge) = all()
-        .into_iter()
-        .find(|(e, _)| e.name == "wedge-37.5")
-        .unwrap();
-    assert!((parameter(wedge.as_ref(), "wedge_angle") - 37.5f64.to_radians()).abs() < 1e-15);
+    let by_name = |name: &str| &all.iter().find(|(e, _)| e.name == name).unwrap().1;
+    assert_eq!(
+        parameter(by_name("loaded").as_ref(), "car_body_mass"),
+        70_400.0
+    );
+    assert_eq!(
+        parameter(by_name("loaded").as_ref(), "car_body_height"),
+        2.26
+    );
+    let angle = parameter(by_name("wedge-37.5").as_ref(), "wedge_angle");
+    assert!((angle - 37.5f64.to_radians()).abs() < 1e-15);
 }
 
 /// At rest (rolling at 1 m/s, settled 1 s): the axle loads sum to the
@@ -127,12 +149,13 @@ fn every_wagon_at_rest_carries_its_weight_on_four_axles() {
 #[test]
 fn every_wagon_jacobian_matches_differences_at_speed() {
     for (entry, mut wagon) in all() {
-        wagon.set_speed(23.0);
-        let (mut y, _) = wagon.settle(0.05).expect("settles");
-        y[state_index(wagon.as_ref(), "front.wheelset_front.y")] += 3e-3;
-        Park::new(wagon.solver_options())
-            .integrate(wagon.as_mut(), 0.05, 0.1, &mut y, &mut Recorder::none())
-            .expect("runs");
+        let y = pushed_run(
+            wagon.as_mut(),
+            23.0,
+            3e-3,
+            (0.05, 0.1),
+            &mut Recorder::none(),
+        );
         let ys = perturbed(&y, 1e-9, 7);
         // Steps: 10 nm (or nrad) on coordinates: the Hertz patch and
         // FASTSIM's cells make the rhs piecewise smooth on a sub-micrometre
@@ -190,13 +213,8 @@ fn generated_code_summaries() {
 #[test]
 fn short_hunting_responses() {
     for (entry, mut wagon) in all() {
-        wagon.set_speed(23.0);
-        let (mut y, _) = wagon.settle(0.1).expect("settles");
-        y[state_index(wagon.as_ref(), "front.wheelset_front.y")] += 5e-3;
         let mut rec = Recorder::every(1e-3);
-        Park::new(wagon.solver_options())
-            .integrate(wagon.as_mut(), 0.1, 0.6, &mut y, &mut rec)
-            .expect("runs");
+        pushed_run(wagon.as_mut(), 23.0, 5e-3, (0.1, 0.6), &mut rec);
         let lateral = rec.output("lead_lateral").expect("output");
         let mut s = format!(
             "model {}: leading wheelset lateral [mm] every 50 ms\n",
