@@ -13,6 +13,7 @@ pub mod model_file;
 pub mod motions;
 pub mod parameter_file;
 pub mod plot;
+pub mod report;
 pub mod sweep;
 pub mod units;
 pub mod vehicle;

@@ -48,6 +48,9 @@ enum Command {
     Modes(cli::modes::Args),
     /// Root locus over speeds and the linear critical speed with its mode.
     Stability(cli::stability::Args),
+    /// One HTML page of a results folder: summary tables and plots (hunting,
+    /// sweep and stability write theirs).
+    Report(cli::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Command::BogieTest(args) => cli::bogie_test::run(args),
         Command::Modes(args) => cli::modes::run(args),
         Command::Stability(args) => cli::stability::run(args),
+        Command::Report(args) => cli::report::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

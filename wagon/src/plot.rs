@@ -1,4 +1,7 @@
-//! Line plots of named series to PNG, drawn with plotters' bitmap backend.
+//! Line plots of named series, drawn with plotters: each plot is written
+//! twice, as a PNG to look at and as an SVG beside it (same name, `.svg`)
+//! for reports and papers; the SVG's curves are thinned to what a page can
+//! show (their extremes kept).
 //!
 //! Text is rendered with DejaVu Sans bundled in `wagon/assets/` (licence
 //! beside it) and registered with plotters' `ab_glyph` font backend, so plots
@@ -139,18 +142,75 @@ fn padded((lo, hi): Range) -> Range {
     (lo - pad, hi + pad)
 }
 
-/// Draws the series of `spec` as lines into a PNG at `path`.
+/// Draws the series of `spec` as lines into a PNG at `path` and an SVG
+/// beside it.
 pub fn lines(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
-    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-    draw_lines(&root, spec, &path.display().to_string(), false)
+    lines_both(path, spec, false)
 }
 
 /// As [`lines`], with the y axis from zero and the legend at the lower right:
 /// for amplitudes, whose curves sit near the top and whose size against zero
 /// is the point (the source's Figure 2.8).
 pub fn lines_from_zero(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
+    lines_both(path, spec, true)
+}
+
+fn lines_both(path: &Path, spec: &PlotSpec, from_zero: bool) -> Result<(), PlotError> {
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-    draw_lines(&root, spec, &path.display().to_string(), true)
+    draw_lines(&root, spec, &path.display().to_string(), from_zero)?;
+    let svg = svg_path(path);
+    let thinned: Vec<(Vec<f64>, Vec<f64>)> = spec
+        .series
+        .iter()
+        .map(|s| thinned(s.x, s.y, SVG_POINTS))
+        .collect();
+    let series: Vec<Series> = spec
+        .series
+        .iter()
+        .zip(&thinned)
+        .map(|(s, (x, y))| Series {
+            name: s.name,
+            x,
+            y,
+        })
+        .collect();
+    let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
+    draw_lines(
+        &root,
+        &PlotSpec { series: &series, ..*spec },
+        &svg.display().to_string(),
+        from_zero,
+    )
+}
+
+/// The SVG written beside the PNG at `path`.
+pub fn svg_path(path: &Path) -> std::path::PathBuf {
+    path.with_extension("svg")
+}
+
+/// Points per curve in an SVG: a page 1200 pixels wide shows no more.
+const SVG_POINTS: usize = 4000;
+
+/// At most about `max` points of the curve (x, y): the first and last
+/// points and, in each of `max / 2` runs of consecutive points, the lowest
+/// and the highest in their order, so peaks and envelopes survive.
+fn thinned(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n <= max {
+        return (x[..n].to_vec(), y[..n].to_vec());
+    }
+    let runs = (max / 2).max(1);
+    let mut keep: Vec<usize> = vec![0];
+    for r in 0..runs {
+        let (a, b) = (r * n / runs, ((r + 1) * n / runs).max(r * n / runs + 1));
+        let run = a..b.min(n);
+        let lo = run.clone().min_by(|&i, &j| y[i].total_cmp(&y[j])).unwrap_or(a);
+        let hi = run.max_by(|&i, &j| y[i].total_cmp(&y[j])).unwrap_or(a);
+        keep.extend(if lo <= hi { [lo, hi] } else { [hi, lo] });
+    }
+    keep.push(n - 1);
+    keep.dedup();
+    (keep.iter().map(|&i| x[i]).collect(), keep.iter().map(|&i| y[i]).collect())
 }
 
 /// A white picture with the title, the axes over the ranges and their labels.
@@ -254,11 +314,23 @@ pub struct ScatterSpec<'a> {
     pub lines: &'a [Series<'a>],
 }
 
-/// Draws `spec` into a PNG at `path`.
+/// Draws `spec` into a PNG at `path` and an SVG beside it.
 pub fn scatter(path: &Path, spec: &ScatterSpec) -> Result<(), PlotError> {
+    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+    draw_scatter(&root, spec, &path.display().to_string())?;
+    let svg = svg_path(path);
+    let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
+    draw_scatter(&root, spec, &svg.display().to_string())
+}
+
+/// Draws a scatter plot on any backend; `target` names it in errors.
+fn draw_scatter<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    spec: &ScatterSpec,
+    target: &str,
+) -> Result<(), PlotError> {
     use plotters::style::colors::colormaps::ViridisRGB;
     ensure_font()?;
-    let target = path.display().to_string();
     if spec.value.len() != spec.x.len() {
         return Err(PlotError::LengthMismatch {
             series: spec.value_label.to_string(),
@@ -294,14 +366,12 @@ pub fn scatter(path: &Path, spec: &ScatterSpec) -> Result<(), PlotError> {
         let h = if v1 > v0 { (v - v0) / (v1 - v0) } else { 0.5 };
         ViridisRGB.get_color(h as f32)
     };
-    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-    let text =
-        |e: DrawingAreaErrorKind<<BitMapBackend as DrawingBackend>::ErrorType>| PlotError::Draw {
-            path: target.clone(),
-            reason: e.to_string(),
-        };
+    let text = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw {
+        path: target.to_string(),
+        reason: e.to_string(),
+    };
     let mut chart = chart(
-        &root,
+        root,
         spec.title,
         spec.x_label,
         spec.y_label,

@@ -187,3 +187,17 @@ fn an_unwritable_results_folder_is_refused_naming_out() {
     }
     let _ = std::fs::remove_file(&blocker);
 }
+
+#[test]
+fn a_report_of_a_folder_that_is_no_run_is_refused_saying_what_to_give() {
+    let dir = scratch().with_extension("report");
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = dir.to_str().unwrap();
+    assert_refused(&wagon(&["report", path]), "not a folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    assert_refused(&wagon(&["report", path]), "give the results folder of a run");
+    std::fs::write(dir.join("summary.json"), "{ not json").unwrap();
+    assert_refused(&wagon(&["report", path]), "not a run summary");
+    assert!(!dir.join("report.html").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

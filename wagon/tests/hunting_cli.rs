@@ -336,7 +336,14 @@ fn a_short_hunting_case_writes_every_body_the_forces_and_plots() {
         "wheel_rail_lateral_force.png",
     ] {
         assert_eq!(&fs::read(dir.join(png)).unwrap()[1..4], b"PNG", "{png}");
+        let svg = fs::read_to_string(dir.join(png).with_extension("svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("<polyline"), "{png}");
     }
+    // The report: every plot inline, the summary's figures in its tables.
+    let report = fs::read_to_string(dir.join("report.html")).unwrap();
+    assert_eq!(report.matches("<figure class=\"plot\"><svg").count(), 4);
+    assert!(report.contains("<td>pedestal_clearance_y</td><td>m</td><td class=\"n\">0.004</td>"));
+    assert!(report.contains("<h2 id=\"solver\">solver</h2>"));
     fs::remove_dir_all(&dir).ok();
 }
 

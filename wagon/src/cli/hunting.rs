@@ -8,6 +8,7 @@ use crate::flange;
 use crate::hunting::{self, HuntingCase, HuntingError, HuntingResult, RECORD_INTERVAL};
 use crate::parameter_file::ParameterFile;
 use crate::plot::{self, PlotSpec, Series};
+use crate::report;
 use crate::units;
 use crate::vehicle::{
     self, coordinate_unit, HuntingVehicle, VehicleEntry, CAR_BODY, LEAD_LATERAL,
@@ -301,12 +302,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         },
     )?;
     write_plots(&out, &result)?;
+    report::write(out.path(), "wagon hunting")?;
     let s = &result.summary;
     let a = &s.analysis;
     println!(
         "{:.1} m/s, {:.1} mm: leading wheelset amplitude {:.2} mm ({}), {}, peak lateral \
          velocity {:.0} mm/s, flange contact {:.0} % of the window; {} steps, {:.1} s wall \
-         (real-time factor {:.3}); results in {}",
+         (real-time factor {:.3}); results and report.html in {}",
         case.speed,
         case.disturbance * 1e3,
         a.amplitude_m * 1e3,

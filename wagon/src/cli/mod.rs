@@ -10,6 +10,7 @@ pub mod models;
 pub mod modes;
 pub mod output;
 pub mod profiles;
+pub mod report;
 pub mod rig;
 pub mod rig_study;
 pub mod springs;
@@ -54,6 +55,12 @@ impl From<output::OutputError> for CliError {
             output::OutputError::CreateFolder { .. } => CliError::BadInput(e.to_string()),
             _ => CliError::Failed(e.to_string()),
         }
+    }
+}
+
+impl From<crate::report::ReportError> for CliError {
+    fn from(e: crate::report::ReportError) -> Self {
+        CliError::Failed(e.to_string())
     }
 }
 

@@ -8,6 +8,7 @@ use super::output::OutputDir;
 use super::CliError;
 use crate::linear::{friction_description, stability_scan};
 use crate::plot::{self, PlotSpec, ScatterSpec, Series};
+use crate::report;
 use crate::sweep::parse_range;
 use crate::units;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -365,8 +366,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             }
         );
     }
+    report::write(out.path(), "wagon stability")?;
     println!(
-        "{} speeds in {:.1} s; results in {}",
+        "{} speeds in {:.1} s; results and report.html in {}",
         speeds.len(),
         wall_time_s,
         out.path().display()

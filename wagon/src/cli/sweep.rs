@@ -9,6 +9,7 @@ use super::CliError;
 use crate::flange::{self, FlangeOnset};
 use crate::hunting::{self, HuntingCase};
 use crate::plot::{self, PlotSpec, Series};
+use crate::report;
 use crate::sweep::{
     bifurcation_csv, parse_range, thresholds, CaseRecord, Shard, SweepDir, SweepSettings, Threshold,
 };
@@ -208,6 +209,7 @@ fn finish(dir: &SweepDir, shard: Shard, backend: Option<&'static str>) -> Result
         },
     )?;
     plot_bifurcation(&out, settings, &records)?;
+    report::write(out.path(), "wagon sweep")?;
     for t in &thresholds {
         let mm = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2} mm", v * 1e3));
         println!(
@@ -218,7 +220,7 @@ fn finish(dir: &SweepDir, shard: Shard, backend: Option<&'static str>) -> Result
             mm(t.smallest_hunting_m)
         );
     }
-    println!("results in {}", out.path().display());
+    println!("results and report.html in {}", out.path().display());
     Ok(())
 }
 
