@@ -147,7 +147,7 @@ fn units_convert_to_si_with_their_dimension() {
     assert_eq!(m.params[4].written, "323 kg m^2");
 }
 
-/// The rig of SPEC section 4 in miniature: fixed frames, a prescribed bolster,
+/// The rig of reference-wagon.md section 4 in miniature: fixed frames, a prescribed bolster,
 /// a wedge template placed four times with mirroring, contacts from presets.
 fn wedge_rig() -> Model {
     parse(quote! {

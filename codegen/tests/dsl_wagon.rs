@@ -1,4 +1,4 @@
-//! A wagon-sized model (SPEC section 1: one car body, two three-piece
+//! A wagon-sized model (reference-wagon.md section 1: one car body, two three-piece
 //! bogies, 19 free bodies) written with nested templates: a bogie template
 //! places wheelsets, side frames, a bolster, spring nests and four wedge
 //! instances, and is itself placed twice. The expansion is checked by counting
@@ -8,8 +8,8 @@
 use codegen::dsl::parse_model;
 use codegen::ir::{ElementKind, Model};
 
-/// Masses, inertias and heights: SPEC section 1 table. Spring stiffnesses:
-/// SPEC section 2 table (a bolster nest's 2930 kN/m shared by five sets).
+/// Masses, inertias and heights: reference-wagon.md section 1 table. Spring stiffnesses:
+/// reference-wagon.md section 2 table (a bolster nest's 2930 kN/m shared by five sets).
 /// Contact points on the wedge faces are placed 50 mm from the face centres
 /// (a synthetic layout; the wagon model in `models/` has its own sources).
 const WAGON: &str = r#"

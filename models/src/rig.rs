@@ -1,7 +1,7 @@
-//! The friction-wedge test rig of SPEC section 4: the bolster, driven
+//! The friction-wedge test rig of reference-wagon.md section 4: the bolster, driven
 //! vertically or laterally, between two fixed side frames, with four 6-DoF
 //! friction wedges pressed by their springs against the side-frame columns
-//! and the bolster pockets. Geometry and every number not in SPEC are listed
+//! and the bolster pockets. Geometry and every number not in reference-wagon.md are listed
 //! with their sources in `models/ASSUMPTIONS.md`.
 //!
 //! Axes: x forward, y lateral (left +), z up, heights above the rail top.
@@ -17,7 +17,7 @@ use runtime::System;
 use serde::Serialize;
 
 model! {
-    /// Bolster and four friction wedges between fixed side frames (SPEC section 4).
+    /// Bolster and four friction wedges between fixed side frames (reference-wagon.md section 4).
     pub struct WedgeRig;
     gravity: 9.81 m/s2;
     params {
@@ -123,21 +123,21 @@ pub enum Direction {
 pub enum Load {
     /// The empty car: car body (12.4 t, half per bogie) and bolster on the springs.
     Empty,
-    /// Static spring deflection raised to 30 mm (SPEC section 4).
+    /// Static spring deflection raised to 30 mm (reference-wagon.md section 4).
     Loaded,
 }
 
 /// Each wedge's slip outputs: contact groups A (column), B (slope), C (walls).
 pub const SLIP_GROUPS: [&str; 3] = ["column_slip", "slope_slip", "wall_slip"];
 
-/// Masses and stiffnesses the static preload follows from (SPEC Tables 2.1, 2.2).
+/// Masses and stiffnesses the static preload follows from (Tables 2.1, 2.2).
 use crate::wagon::mass::{
     BOLSTER as BOLSTER_MASS, CAR_BODY_EMPTY as CAR_BODY_MASS, WEDGE as WEDGE_MASS,
 };
 use crate::wagon::{GRAVITY as G, NEST_KZ, WEDGE_SPRING_KZ};
 const NEST_KX: f64 = 2397e3;
 const WEDGE_SPRING_KX: f64 = 479e3;
-/// Loaded static deflection of the springs (SPEC section 4).
+/// Loaded static deflection of the springs (reference-wagon.md section 4).
 const LOADED_DEFLECTION: f64 = 0.030;
 /// Settling time before the drive starts (wedges find their equilibrium
 /// under friction; ASSUMPTIONS.md).
@@ -162,7 +162,7 @@ impl Load {
         }
     }
 
-    /// The bolster's vertical resonance the source drives the rig at (SPEC section 4).
+    /// The bolster's vertical resonance the source drives the rig at (reference-wagon.md section 4).
     pub fn resonance(self) -> f64 {
         match self {
             Load::Empty => 5.47,
@@ -533,8 +533,8 @@ pub fn run_with(
 
 /// Recording interval: 500 samples per drive cycle, at most 0.2 ms apart
 /// (5 kHz: 11 samples per period of the stiffest contact's 450 Hz mode,
-/// 914 per cycle at 5.47 Hz). Each sample evaluates every contact law: at
-/// 0.1 ms the record took a fifth of a 10 s run. The energy per cycle is
+/// 914 per cycle at 5.47 Hz). Each sample evaluates every contact law, so
+/// a denser record costs run time. The energy per cycle is
 /// integrated over exactly one period ([`cycle_integral`]), so it does not
 /// depend on where the samples fall (0.1 and 0.2 ms agree to 0.001 J).
 pub fn sample_interval(frequency: f64) -> f64 {

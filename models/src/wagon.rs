@@ -1,16 +1,16 @@
-//! The empty freight wagon of SPEC section 1 in the DSL (`Wagon`), the
+//! The empty freight wagon of reference-wagon.md section 1 in the DSL (`Wagon`), the
 //! single wheelset it is checked with (`LoadedWheelset`), their static
 //! drops, settling and solver settings. The hunting run is the `wagon`
 //! program's (`wagon/src/hunting.rs`).
 //!
-//! # Assumptions (not in SPEC; to be merged into `models/ASSUMPTIONS.md`)
+//! # Assumptions (not in reference-wagon.md; to be merged into `models/ASSUMPTIONS.md`)
 //! - Axle load of the single wheelset: the empty wagon's total mass shared by
-//!   four axles (SPEC Table 2.1: 12 400 + 2 (2 x 1500 + 596 + 2 x 526.3 +
+//!   four axles (Table 2.1: 12 400 + 2 (2 x 1500 + 596 + 2 x 526.3 +
 //!   4 x 21.6) = 21 870 kg, 5467.5 kg per axle), less the wheelset's own
 //!   1500 kg, applied as a constant vertical force at the axle centre: the
 //!   side frames rest on the axle boxes at the axle's height.
 //! - Vertical damper of the single wheelset's load, 20 kN s/m: it stands for
-//!   the axle box - side frame contact damping (SPEC Table 2.3: 30 kN s/m per
+//!   the axle box - side frame contact damping (Table 2.3: 30 kN s/m per
 //!   contact) so the wheel on its Hertz spring settles; it does not act on
 //!   the lateral and yaw motion the wheelset tests look at.
 //! - Wedges, their springs and contacts, bolster pockets, nests and their
@@ -21,14 +21,14 @@
 //!   lowers each body by the static compression of the contacts under it
 //!   (Hertz at the wheels, `Kc` of the axle boxes and centre plates).
 //! - Centre plate - centre bowl: bowl 300 mm across, 30 mm deep, its face
-//!   0.806 m above the rail top (SPEC section 7, GOST 9246-2013); four face
+//!   0.806 m above the rail top (reference-wagon.md section 7, GOST 9246-2013); four face
 //!   points at radius 0.14 m, 10 mm in from the plate's edge as in the
 //!   models Iwnicki et al. (VSD 53(7), 2015) describe (yaw friction,
 //!   rocking), and four rim points at radius 0.15 m, half the depth up,
 //!   against four wall planes with 1 mm
 //!   radial clearance (chosen: no source found for the bowl's clearance).
-//! - Side bearings at y = +-0.762 m (SPEC section 7), level with the plate
-//!   face, 4 mm clearance (SPEC section 3).
+//! - Side bearings at y = +-0.762 m (reference-wagon.md section 7), level with the plate
+//!   face, 4 mm clearance (reference-wagon.md section 3).
 //! - Axle box - side frame (`axle_box_in_pedestal`): the box's crown on the
 //!   pedestal roof through two points on its fore and aft edges, 0.1 m from
 //!   the axle and 0.1 m above it, so the roof's friction resists the box
@@ -52,13 +52,13 @@ use runtime::{ModelInfo, System};
 /// Standard gravity used by the models (the DSL's default) [m/s2].
 pub const GRAVITY: f64 = 9.81;
 
-/// Nominal rolling radius r0 = wheelset c.g. height (SPEC section 1) [m].
+/// Nominal rolling radius r0 = wheelset c.g. height (reference-wagon.md section 1) [m].
 pub const NOMINAL_RADIUS: f64 = 0.475;
 
-/// Half the lateral distance of the contact points, e0 (SPEC section 1: 1.5 m apart) [m].
+/// Half the lateral distance of the contact points, e0 (reference-wagon.md section 1: 1.5 m apart) [m].
 pub const CONTACT_HALF_DISTANCE: f64 = 0.75;
 
-/// Masses of SPEC Table 2.1 [kg].
+/// Masses of Table 2.1 [kg].
 pub mod mass {
     pub const WHEELSET: f64 = 1500.0;
     pub const BOLSTER: f64 = 596.0;
@@ -71,7 +71,7 @@ pub mod mass {
     pub const WAGON_EMPTY: f64 = CAR_BODY_EMPTY + 2.0 * BOGIE;
 }
 
-/// Normal stiffness of the axle box and centre plate contacts (SPEC Table 2.3) [N/m].
+/// Normal stiffness of the axle box and centre plate contacts (Table 2.3) [N/m].
 const AXLE_BOX_KC: f64 = 100e6;
 const CENTRE_PLATE_KC: f64 = 135e6;
 /// Contact points on one axle box roof.
@@ -91,7 +91,7 @@ pub fn empty_axle_load() -> f64 {
 }
 
 model! {
-    /// One wheelset (SPEC Table 2.1) on straight S1002 / UIC 60 track at
+    /// One wheelset (Table 2.1) on straight S1002 / UIC 60 track at
     /// forward speed `speed`, loaded by a constant vertical force at its
     /// axle centre (a damped vertical load, see the module doc).
     pub struct LoadedWheelset;
@@ -134,10 +134,10 @@ model! {
 }
 
 model! {
-    /// The empty freight wagon on two three-piece bogies (SPEC section 1):
+    /// The empty freight wagon on two three-piece bogies (reference-wagon.md section 1):
     /// 19 bodies, 114 degrees of freedom, on straight S1002 / UIC 60 track at
     /// forward speed `speed` with an optional half-sine lateral irregularity
-    /// (SPEC section 6). Written in `models/wagon.model`, the wedge in
+    /// (reference-wagon.md section 6). Written in `models/wagon.model`, the wedge in
     /// `models/library/friction_wedge.model` (shared with `crate::rig`); the
     /// rest in the module doc. Every number that does not change the
     /// structure is a run-time parameter with a declared range, so numeric
@@ -218,7 +218,7 @@ impl StaticDrops {
     }
 }
 
-/// Axial stiffness of a wedge spring set and of a bolster nest (SPEC
+/// Axial stiffness of a wedge spring set and of a bolster nest (reference-wagon.md,
 /// Table 2.2) [N/m].
 pub const WEDGE_SPRING_KZ: f64 = 585e3;
 pub const NEST_KZ: f64 = 2930e3;
@@ -458,10 +458,10 @@ pub fn solver_options<'a>(state_names: impl Iterator<Item = &'a str>) -> ParkOpt
             let atol = match StateKind::of(name) {
                 StateKind::Position => 1e-6,
                 // With the friction deformations settled in Newton the
-                // steps follow the error estimate: 0.2 s after a 5 mm
-                // push the response is 21 um off a tight reference
-                // (test `wagon_tolerances_reproduce_a_tight_reference`;
-                // 2 um/s gave 3 um but took the main job from 17 s to 35 s)
+                // steps follow the error estimate; this keeps the response
+                // within the tight reference of test
+                // `wagon_tolerances_reproduce_a_tight_reference` at half
+                // the cost of a tighter one (docs/performance.md)
                 StateKind::Velocity => 1e-4,
                 StateKind::Friction => 1e-6,
             };
@@ -478,15 +478,11 @@ pub fn solver_options<'a>(state_names: impl Iterator<Item = &'a str>) -> ParkOpt
         h_max: 1e-3,
         // contacts open, close, stick and slip all the time, and a
         // Jacobian and factorisation cost 30 rhs evaluations
-        // (`ParkOptions::nonsmooth`: 2.6x less CPU on 4 s of the main job)
+        // (`ParkOptions::nonsmooth`)
         nonsmooth: true,
-        // Keep a factorisation over a 50 % change of the step (session
-        // 5, when Newton failures at slip onsets set the steps: 3 s of
-        // the main job 7.4 s -> 6.2 s CPU, the response unchanged).
-        // The friction deformations are settled point by point inside
-        // Newton (`ParkOptions::settle_local_states`, the default),
-        // which removed most of those failures: main job 262 234 ->
-        // about 60 000 steps.
+        // Keep a factorisation over a 50 % change of the step: cheaper,
+        // the response unchanged (docs/performance.md, "Why the solver
+        // is set as it is").
         refactor_drift: 0.5,
         ..ParkOptions::default()
     }

@@ -1,4 +1,4 @@
-//! The friction-wedge rig (SPEC section 4) against a hand calculation of
+//! The friction-wedge rig (reference-wagon.md section 4) against a hand calculation of
 //! the wedge damper, and its generated code against the interpreter and
 //! finite differences.
 

@@ -116,7 +116,7 @@ pub fn settle_friction(laws: &[LawCall], u: &[f64], c: f64, psi: &[f64], x: &mut
 /// Residual of a settled deformation, relative to the stick deformation.
 const SETTLE_TOLERANCE: f64 = 1e-7;
 
-/// S1002 / UIC 60 at 1/40, standard gauge (SPEC section 5), built once,
+/// S1002 / UIC 60 at 1/40, standard gauge (reference-wagon.md section 5), built once,
 /// with the height of the centred wheelset's axle (relative to r0) at which
 /// the wheels just touch the rails.
 fn standard_wheel_rail() -> Option<&'static (WheelRailElement, f64)> {

@@ -1,8 +1,8 @@
-//! Helical spring sets and nests: coil design to 6-axis stiffness (SPEC section 2).
+//! Helical spring sets and nests: coil design to 6-axis stiffness (reference-wagon.md section 2).
 //!
 //! A coil's axial, shear, bending and torsion stiffness follow from its wire
 //! diameter d, mean coil radius R, active coils n, height H and material
-//! (formulas restated in SPEC section 2 from the source thesis; the end
+//! (formulas restated in reference-wagon.md section 2 from the source thesis; the end
 //! rotation with both ends held is Timoshenko's beam with shear, the coil
 //! modelled as an equivalent column, cf. Timoshenko & Gere, *Theory of
 //! Elastic Stability*, 1961, section 2.20 on helical springs). Concentric coils
@@ -26,7 +26,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// E = 206 GPa, nu = 0.3 (SPEC section 2).
+    /// E = 206 GPa, nu = 0.3 (reference-wagon.md section 2).
     pub const SPRING_STEEL: Material = Material {
         youngs_modulus: 206e9,
         poisson_ratio: 0.3,
@@ -149,7 +149,7 @@ fn positive(what: &'static str, value: f64) -> Result<f64, SpringError> {
 }
 
 impl Coil {
-    /// The coil's six stiffnesses (SPEC section 2).
+    /// The coil's six stiffnesses (reference-wagon.md section 2).
     pub fn stiffness(&self) -> Result<SpringStiffness, SpringError> {
         let d = positive("wire diameter", self.wire_diameter)?;
         let r = positive("mean radius", self.mean_radius)?;
@@ -197,7 +197,7 @@ pub struct SpringSet {
 }
 
 impl SpringSet {
-    /// The source's set (SPEC section 2): inner d = 20 mm, R = 56 mm,
+    /// The source's set (reference-wagon.md section 2): inner d = 20 mm, R = 56 mm,
     /// n = 6.45 and outer d = 30 mm, R = 85 mm, n = 4; H = 256 mm; spring steel.
     pub fn three_piece_bogie() -> SpringSet {
         let coil = |d, r, n| Coil {
@@ -237,7 +237,7 @@ pub struct Nest {
 }
 
 impl Nest {
-    /// The bolster nest of the source: five sets (SPEC section 2). The source
+    /// The bolster nest of the source: five sets (reference-wagon.md section 2). The source
     /// gives no layout; this one, a set at the centre and four at
     /// (x, y) = (+-78, +-128) mm, is the layout that reproduces the source's
     /// bending stiffnesses 73 / 97 kN m/rad (Table 2.2). It is an equivalent
@@ -289,7 +289,7 @@ impl Nest {
     }
 }
 
-/// The bolster's vertical (bounce) resonance on the rig (SPEC section 4):
+/// The bolster's vertical (bounce) resonance on the rig (reference-wagon.md section 4):
 /// f_z = sqrt((2 K_zb + 4 K_zw) / (m_b + 0.5 m_c)) / (2 pi), with K_zb the
 /// vertical stiffness of one bolster nest, K_zw of one wedge spring, m_b the
 /// bolster mass and m_c the car body mass (half of it rests on each bogie).

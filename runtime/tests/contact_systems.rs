@@ -143,7 +143,7 @@ impl System for BlockOnPlane {
     }
 }
 
-/// The source's integration settings (SPEC section 4): steps 1e-12 to 1e-3 s,
+/// The source's integration settings (reference-wagon.md section 4): steps 1e-12 to 1e-3 s,
 /// error tolerance 1e-8; positions, deformations and energy absolute to 1e-12.
 fn source_options() -> ParkOptions {
     let mut atol = vec![1e-8; N];
@@ -228,7 +228,7 @@ fn smooth_ramp(t: f64, t_ramp: f64) -> f64 {
     s * s * (3.0 - 2.0 * s)
 }
 
-/// Stribeck law of SPEC section 3, written out again here.
+/// Stribeck law of reference-wagon.md section 3, written out again here.
 fn mu_stribeck(p: &ContactParams, v: f64) -> f64 {
     p.mu_inf + (p.mu0 - p.mu_inf) * (-(v / p.v_str).powf(p.stribeck_exponent)).exp()
 }
@@ -348,7 +348,7 @@ fn steady_sliding_follows_the_stribeck_curve_in_any_direction() {
 #[test]
 fn harmonically_driven_plane_dissipates_4_mu_fn_a() {
     let p = WEDGE_SIDE_FRAME;
-    let (amplitude, f_hz) = (5e-3, 5.47); // the rig's vertical case (SPEC section 4)
+    let (amplitude, f_hz) = (5e-3, 5.47); // the rig's vertical case (reference-wagon.md section 4)
     let omega = 2.0 * PI * f_hz;
     let period = 1.0 / f_hz;
     let cycles = 4.0;
@@ -358,7 +358,7 @@ fn harmonically_driven_plane_dissipates_4_mu_fn_a() {
         sys.plane_velocity = Box::new(move |t| [amplitude * omega * (omega * t).cos(), 0.0]);
         sys
     };
-    // The source's contact stiffness study (SPEC section 3): 8.29 MN/m and 20x, zeta = 0.1
+    // The source's contact stiffness study (reference-wagon.md section 3): 8.29 MN/m and 20x, zeta = 0.1
     // with 21 kg; step statistics for comparison with the source's 0.1 and 0.025 ms.
     for kc in [8.29e6, 165.8e6] {
         let cc = 2.0 * 0.1 * (kc * 21.0f64).sqrt();
@@ -562,7 +562,7 @@ fn falling_normal_force_releases_the_block() {
     );
 }
 
-/// A block on a spring `k` dragged by a belt at `v_b` (SPEC's "stick-slip of a
+/// A block on a spring `k` dragged by a belt at `v_b` (reference-wagon.md's "stick-slip of a
 /// block on a moving belt"). With breakaway at mu0 and sliding at mu_k the
 /// cycle is: stick from `x_k - D` to `x_k + D` (`x_k = mu_k N / k`,
 /// `D = (mu0 - mu_k) N / k`), then a slip arc of the free oscillator of

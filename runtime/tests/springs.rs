@@ -1,4 +1,4 @@
-//! Spring calculator against the source's figures (SPEC sections 2 and 4).
+//! Spring calculator against the source's figures (reference-wagon.md sections 2 and 4).
 
 use runtime::springs::{
     bolster_bounce_frequency, Coil, Material, Nest, SetPosition, SpringError, SpringSet,
@@ -19,14 +19,14 @@ fn assert_within_percent(what: &str, value: f64, expected: f64, percent: f64) {
 
 const K: f64 = 1e3;
 
-/// Table 1 of SPEC section 1.
+/// Table 2.1 (reference-wagon.md section 1).
 const BOLSTER_MASS: f64 = 596.0;
 const CAR_BODY_EMPTY: f64 = 12_400.0;
 const CARGO: f64 = 58_000.0;
 
 #[test]
 fn inner_plus_outer_coil_gives_the_spec_checked_figures() {
-    // SPEC section 2 "checked: 583 / 478 / 11.8 / 4.5 kN, kN m": each to
+    // reference-wagon.md section 2 "checked: 583 / 478 / 11.8 / 4.5 kN, kN m": each to
     // half a unit of its last printed digit.
     let s = SpringSet::three_piece_bogie().stiffness().unwrap();
     assert!(within(s.kz / K, 583.0, 0.5), "kz {}", s.kz);
@@ -45,7 +45,7 @@ fn wedge_spring_matches_table_2_2() {
     assert_within_percent("ky", s.ky / K, 479.0, 3.0);
     assert_within_percent("ktheta", s.ktheta / K, 12.0, 3.0);
     assert_within_percent("kbeta", s.kbeta / K, 12.0, 3.0);
-    // Table 2.2 prints k_psi to one figure ("5"); the SPEC's checked value is
+    // Table 2.2 prints k_psi to one figure ("5"); the checked value of reference-wagon.md section 2 is
     // 4.5 kN m/rad (tested above). 4.547 rounds to 5 in the table's precision.
     assert!(within(s.kpsi / K, 5.0, 0.5), "kpsi {}", s.kpsi);
 }
@@ -220,7 +220,7 @@ fn bad_designs_are_refused_with_a_reason() {
 
 #[test]
 fn bolster_bounce_resonance_of_spec_section_4() {
-    // With Table 2.2 stiffnesses and Table 1 masses the formula gives 5.53 Hz
+    // With Table 2.2 stiffnesses and Table 2.1 masses the formula gives 5.53 Hz
     // empty (the source reports 5.47 Hz) and 2.41 Hz loaded.
     let empty = bolster_bounce_frequency(2930e3, 585e3, BOLSTER_MASS, CAR_BODY_EMPTY).unwrap();
     let loaded =

@@ -1,13 +1,16 @@
 //! Contact geometry: cone wheels on knife-edge rails (analytic), and the
 //! S1002 / UIC 60 1:40 contact pattern (single-point tread, two-point,
-//! flange).
+//! flange), flat Delta r and tables that end where contact does.
 
-use runtime::wheel_rail::conicity::{contact_table, rigid_contact, static_penetration, DeltaR};
+use runtime::wheel_rail::conicity::{
+    contact_table, contact_table_to_edge, rigid_contact, static_penetration, DeltaR,
+};
 use runtime::wheel_rail::profile::{ProfilePoint, SampledProfile};
 use runtime::wheel_rail::{
-    ContactGeometry, RailOffset, RailProfile, Side, TrackLayout, WheelProfile, WheelRailElement,
-    WheelsetPose,
+    ContactGeometry, ContactParameters, RailOffset, RailProfile, Side, TrackLayout, WheelProfile,
+    WheelRailElement, WheelsetPose,
 };
+use std::path::Path;
 
 /// A cone of conicity `lambda`: radius falls by lambda per metre outward.
 fn cone(lambda: f64) -> WheelProfile {
@@ -142,7 +145,7 @@ fn equivalent_conicity_of_a_cone_is_lambda() {
 }
 
 /// S1002 on UIC 60 at 1:40, standard layout, virtual penetration = static
-/// penetration under 50 kN. SPEC section 5 (from the source): single-point
+/// penetration under 50 kN. reference-wagon.md section 5 (from the source): single-point
 /// tread contact up to 6.7 mm, then two-point, then flange. Found here: the
 /// contact stays on the tread and flange root (angle < 0.6 rad) up to the
 /// jump onto the flange flank (70 deg) at 6.3 mm, inside the source's
@@ -204,4 +207,63 @@ fn contact_at_the_profile_edge_is_an_error() {
         .unwrap_err()
         .0;
     assert!(err.contains("left the rail"), "{err}");
+}
+
+/// A Delta r that is flat over the amplitude gives no kinematic oscillation:
+/// the wavelength is infinite and the equivalent conicity 0 (EN 15302); a
+/// Delta r that pushes the wheelset away (negative slope) neither
+/// oscillates. Outside the flat part the Klingel value is the cone's.
+#[test]
+fn flat_or_non_restoring_delta_r_has_zero_klingel_conicity() {
+    let ys: Vec<f64> = (0..=200).map(|i| -10e-3 + 1e-4 * i as f64).collect();
+    // Flat within +-2 mm, then a cone of 0.1 on either side.
+    let lambda = 0.1;
+    let flat: Vec<f64> = ys
+        .iter()
+        .map(|&y: &f64| 2.0 * lambda * (y.abs() - 2e-3).max(0.0) * y.signum())
+        .collect();
+    let f = DeltaR::new(ys.clone(), flat).unwrap();
+    for a in [0.25e-3, 1e-3, 2e-3] {
+        assert_eq!(f.klingel_conicity(a, 0.75, 0.475).unwrap(), 0.0, "{a}");
+        assert!(f.harmonic_conicity(a).unwrap().abs() < 1e-15, "{a}");
+    }
+    let k = f.klingel_conicity(8e-3, 0.75, 0.475).unwrap();
+    assert!(k > 0.0 && k < lambda, "8 mm: {k}");
+    let away: Vec<f64> = ys.iter().map(|&y| -2.0 * lambda * y).collect();
+    let f = DeltaR::new(ys, away).unwrap();
+    assert_eq!(f.klingel_conicity(3e-3, 0.75, 0.475).unwrap(), 0.0);
+}
+
+/// EN 15302's reference wheel R-UIC519-I on rail S-UIC519-A (upright, no
+/// inclination): the rail file covers the head only, so the flange runs off
+/// its end at about 6.5 mm. The table ends there on both sides (mirror
+/// profiles, so at the same |y|) with the reason, instead of failing; the
+/// strict table refuses the same range.
+#[test]
+fn a_table_ends_where_the_wheel_leaves_the_rail() {
+    let data = |name: &str| Path::new(env!("CARGO_MANIFEST_DIR")).join("data/en15302").join(name);
+    let wheel = runtime::wheel_rail::read_wheel(&data("RUIC519I.dat")).unwrap();
+    let rail = runtime::wheel_rail::read_rail(&data("SUIC519A.dat")).unwrap();
+    let layout = TrackLayout {
+        inclination: 0.0,
+        ..TrackLayout::default()
+    };
+    let element =
+        WheelRailElement::new(&wheel, &rail, layout, ContactParameters::default()).unwrap();
+    let penetration = static_penetration(&element, 50e3).unwrap();
+    let table = contact_table_to_edge(&element, 9e-3, 360, penetration).unwrap();
+    let end = table.ends.expect("contact ends inside 9 mm");
+    assert!(end.reason.wheel_left_the_rail(), "{}", end.reason);
+    let (below, above) = (end.below.unwrap(), end.above.unwrap());
+    assert!((below + above).abs() < 1e-12, "{below} {above}");
+    assert!(above > 5e-3 && above < 8e-3, "{above}");
+    let rows = &table.rows;
+    assert!(rows.windows(2).all(|w| w[1].lateral > w[0].lateral));
+    assert!(rows[0].lateral > below && rows[rows.len() - 1].lateral < above);
+    assert!(contact_table(&element, 9e-3, 360, penetration).is_err());
+    // Inside the range the strict table is the same table.
+    let strict = contact_table(&element, 5e-3, 200, penetration).unwrap();
+    let to_edge = contact_table_to_edge(&element, 5e-3, 200, penetration).unwrap();
+    assert!(to_edge.ends.is_none());
+    assert_eq!(strict.len(), to_edge.rows.len());
 }

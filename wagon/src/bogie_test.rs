@@ -89,7 +89,7 @@ impl StandSettings {
     }
 }
 
-/// Wheelbase of the bogie, 2a (SPEC section 1) [m].
+/// Wheelbase of the bogie, 2a (reference-wagon.md section 1) [m].
 pub const WHEELBASE: f64 = 1.85;
 
 /// Slip below this counts as stuck [m/s] (a sticking group's slip is exactly 0).

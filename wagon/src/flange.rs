@@ -1,6 +1,6 @@
 //! Where flange contact begins: the smallest lateral displacement of a
 //! wheelset, on each side, at which the contact table shows a flange patch
-//! (SPEC section 5: single-point tread contact up to about 6.7 mm with
+//! (reference-wagon.md section 5: single-point tread contact up to about 6.7 mm with
 //! S1002 / UIC 60 at 1/40).
 
 use runtime::wheel_rail::conicity::{contact_table, static_penetration, TableRow};
@@ -71,7 +71,7 @@ mod tests {
 
     #[test]
     fn the_standard_profiles_reach_the_flange_near_6_7_mm() {
-        // SPEC section 5: two-point contact beyond about 6.7 mm.
+        // reference-wagon.md section 5: two-point contact beyond about 6.7 mm.
         let onset = standard_onset().unwrap();
         for side in [onset.left_m, onset.right_m] {
             assert!((side - 6.7e-3).abs() < 0.5e-3, "onset {side} m");

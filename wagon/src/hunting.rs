@@ -1,4 +1,4 @@
-//! A hunting run (SPEC section 6): settle at speed, meet one half-sine
+//! A hunting run (reference-wagon.md section 6): settle at speed, meet one half-sine
 //! lateral irregularity, and measure the leading wheelset's lateral motion:
 //! its amplitude, whether it hunts, its frequency and flange contact.
 
@@ -8,7 +8,7 @@ use crate::vehicle::{HuntingVehicle, LEAD_LATERAL, LEAD_LATERAL_VELOCITY};
 use runtime::solver::{Park, Recorder, SolveError, SolveStats};
 use serde::{Deserialize, Serialize};
 
-/// One hunting run (SPEC section 6): straight track at `speed`, one
+/// One hunting run (reference-wagon.md section 6): straight track at `speed`, one
 /// half-sine lateral irregularity of amplitude `disturbance` (9 m long) met
 /// by the leading wheelset shortly after the start, `duration` simulated.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,16 +25,16 @@ pub struct HuntingCase {
 pub const SETTLING_TIME: f64 = 0.2;
 /// Distance the leading wheelset runs before it meets the irregularity [m].
 pub const RUN_IN: f64 = 5.0;
-/// Length of the end window the amplitude is taken over (SPEC section 6) [s].
+/// Length of the end window the amplitude is taken over (reference-wagon.md section 6) [s].
 pub const AMPLITUDE_WINDOW: f64 = 5.0;
-/// Wavelength of the irregularity (SPEC section 6) [m].
+/// Wavelength of the irregularity (reference-wagon.md section 6) [m].
 pub const IRREGULARITY_WAVELENGTH: f64 = 9.0;
 /// Interval of the recorded histories [s]: a hunting cycle (about 2 Hz)
 /// has hundreds of samples, so peaks are caught to well under 0.1 %.
 pub const RECORD_INTERVAL: f64 = 1e-3;
 
 /// Smallest amplitude counted as hunting [m]: above the 1.5-2.5 mm peaks the
-/// source attributes to car-body hunting (SPEC section 6), below the ~7 mm of
+/// source attributes to car-body hunting (reference-wagon.md section 6), below the ~7 mm of
 /// the wheelsets' limit cycle held by the flange.
 pub const HUNTING_AMPLITUDE: f64 = 3e-3;
 /// Hunting also needs the motion not to decay: the window's amplitude at
@@ -81,7 +81,7 @@ pub struct Analysis {
     pub window_s: f64,
 }
 
-/// (max + |min|) / 2 (SPEC section 6: the response is slightly asymmetric).
+/// (max + |min|) / 2 (reference-wagon.md section 6: the response is slightly asymmetric).
 pub fn amplitude(values: &[f64]) -> f64 {
     let (max, min) = values
         .iter()

@@ -51,6 +51,9 @@ enum Command {
     /// One HTML page of a results folder: summary tables and plots (hunting,
     /// sweep and stability write theirs).
     Report(cli::report::Args),
+    /// The documented figures (docs/validation.md, docs/performance.md),
+    /// written from the runs that produce them, or checked with --check.
+    Figures(cli::figures::Args),
 }
 
 fn main() -> ExitCode {
@@ -80,6 +83,7 @@ fn main() -> ExitCode {
         Command::Modes(args) => cli::modes::run(args),
         Command::Stability(args) => cli::stability::run(args),
         Command::Report(args) => cli::report::run(args),
+        Command::Figures(args) => cli::figures::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-/// Lateral distance of the side frames from the bogie centre (SPEC Table 2.1) [m].
+/// Lateral distance of the side frames from the bogie centre (Table 2.1) [m].
 const SIDE_FRAME_Y: f64 = 0.978;
 /// Longitudinal distance of the axles from the bogie centre (wheel base 1.85 m) [m].
 const HALF_WHEEL_BASE: f64 = 0.925;

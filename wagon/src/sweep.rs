@@ -1,4 +1,4 @@
-//! A sweep of hunting cases over speeds and disturbances (SPEC section 6,
+//! A sweep of hunting cases over speeds and disturbances (reference-wagon.md section 6,
 //! the source's Figure 2.8): the case grid, its deterministic shards, the
 //! folder of case files that makes a sweep resumable and mergeable, and the
 //! threshold disturbance per speed.

@@ -334,7 +334,7 @@ mod tests {
             .iter()
             .filter(|n| coordinate_unit(n).is_some())
             .count();
-        // 19 bodies x 6 coordinates (SPEC section 1).
+        // 19 bodies x 6 coordinates (reference-wagon.md section 1).
         assert_eq!(coordinates, 114);
         for body in WHEELSETS.iter().chain([&CAR_BODY]) {
             assert!(names.contains(&format!("{body}.y")), "{body}");

@@ -24,7 +24,7 @@ fn run(test: BogieTest, set: &[(&str, f64)]) -> BogieTestResult {
 
 /// Centre plate: four face points at radius r = 0.14 m share half the car
 /// body's weight N; turned under it they slide with mu_inf = 0.17 and
-/// break away at mu0 = 0.20 (SPEC Table 2.3): M = mu N r. The side
+/// break away at mu0 = 0.20 (Table 2.3): M = mu N r. The side
 /// bearings' 4 mm gap stays open, and the stand carries the whole weight.
 #[test]
 fn rotation_meets_the_centre_plates_friction_moment() {

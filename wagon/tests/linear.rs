@@ -1,6 +1,6 @@
 //! The wagon's linear analysis (wagon::linear, `wagon modes`, `wagon
 //! stability`) against independent values: the bounce of the car body on
-//! its spring sets (SPEC section 4's resonance formula), a damped wagon at
+//! its spring sets (reference-wagon.md section 4's resonance formula), a damped wagon at
 //! rest, and the commands' files.
 
 mod common;
@@ -27,7 +27,7 @@ fn wagon_modes(friction: FrictionLinearisation) -> (Modes, f64) {
 #[test]
 fn car_body_bounces_on_the_spring_sets_at_the_resonance_formula() {
     // Friction held: the wedges ride with the bolsters and only the springs
-    // carry the bounce, as in SPEC section 4's formula (5.47 Hz empty).
+    // carry the bounce, as in reference-wagon.md section 4's formula (5.47 Hz empty).
     let (modes, residual) = wagon_modes(FrictionLinearisation::Held);
     assert!(residual < 1e-2, "settled to {residual} m/s2");
     let bounce: Vec<_> = modes

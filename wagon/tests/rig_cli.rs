@@ -77,7 +77,7 @@ fn rig_refuses_bad_input_with_exit_code_2() {
     }
 }
 
-/// The source's identification study (SPEC sections 3-4) in one command:
+/// The source's identification study (reference-wagon.md sections 3-4) in one command:
 /// every finding it reports holds in study.json, and the overlaid loops are
 /// written. Nine short runs, about a second on two cores.
 #[test]

@@ -3,7 +3,7 @@
 mod common;
 use common::{assert_ok, wagon};
 
-/// Table 2.2 (SPEC section 2) in SI units: kz, kx = ky, ktheta / kbeta, kpsi.
+/// Table 2.2 (reference-wagon.md section 2) in SI units: kz, kx = ky, ktheta / kbeta, kpsi.
 const WEDGE_SPRING: [(&str, f64); 6] = [
     ("kz", 585e3),
     ("kx", 479e3),
@@ -36,7 +36,7 @@ fn springs_json_is_table_2_2() {
                 .unwrap_or_else(|| panic!("{element}.{key} missing"));
             let error = (value - expected).abs() / expected;
             // Table 2.2 prints k_psi to one or two figures, rounded from
-            // 4.55 kN m/rad per set (SPEC: "checked 4.5"): 5 and 25 (= 5 x 5).
+            // 4.55 kN m/rad per set (reference-wagon.md: "checked 4.5"): 5 and 25 (= 5 x 5).
             // Every other value is within 3%.
             let tolerance = if key == "kpsi" { 0.10 } else { 0.03 };
             assert!(
@@ -46,7 +46,7 @@ fn springs_json_is_table_2_2() {
             );
         }
     }
-    // SPEC section 4: the formula gives 5.53 Hz empty (source 5.47 Hz) and
+    // reference-wagon.md section 4: the formula gives 5.53 Hz empty (source 5.47 Hz) and
     // 2.41 Hz loaded with Table 2.2's springs; ours are within 0.5% of those.
     let bounce = &json["bolster_bounce"];
     let empty = bounce["empty_hz"].as_f64().unwrap();

@@ -49,8 +49,8 @@ pub fn stribeck(p: &ContactParams, speed: f64) -> (f64, f64) {
 /// up to 1, then 1; continuous with its first derivative. Dupont et al.
 /// (2002) use a half sine; the cubic has the same ends and a peak slope
 /// within 5 % of it (1.5 against pi / 2 per band width) and needs no
-/// trigonometry: the sine's `cos` and `sin` took 6 % of the rig's run time
-/// (session 9; the rig ran 13 % faster without them, the wagon 6 %).
+/// trigonometry, which cost the rig and the wagon measurable run time
+/// (docs/performance.md, "Why the solver is set as it is").
 /// Returns `(alpha, d alpha / ds)`.
 fn slip_blend(s: f64) -> (f64, f64) {
     if s <= STICK_LIMIT {

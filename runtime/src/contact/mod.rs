@@ -1,4 +1,4 @@
-//! Unilateral point-plane contact with stick-slip friction (SPEC section 3).
+//! Unilateral point-plane contact with stick-slip friction (reference-wagon.md section 3).
 //!
 //! # The call
 //! [`point_plane_contact`] evaluates one contact point: a point of body A

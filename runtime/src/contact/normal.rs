@@ -1,4 +1,4 @@
-//! Unilateral normal law of the point-plane contact (SPEC section 3):
+//! Unilateral normal law of the point-plane contact (reference-wagon.md section 3):
 //! `F_N = Kc Delta + Cc dDelta/dt` while the point penetrates the plane
 //! (`Delta > 0`), zero otherwise, and never negative.
 

@@ -1,4 +1,4 @@
-//! Contact parameters of Table 2.3 (SPEC section 3) and the derivations the
+//! Contact parameters of Table 2.3 (reference-wagon.md section 3) and the derivations the
 //! source uses for the wedge contacts.
 //!
 //! Table 2.3 gives Kc, Cc, mu0, mu_inf, delta and v_str
@@ -48,7 +48,7 @@ fn positive(name: &str, value: f64) -> Result<(), ContactParamError> {
 }
 
 /// Contact stiffness that puts a mass `mass` (kg) on the contact at
-/// frequency `f_hz`: `Kc = m (2 pi f)^2` (SPEC section 3: 100 Hz, 21 kg ->
+/// frequency `f_hz`: `Kc = m (2 pi f)^2` (reference-wagon.md section 3: 100 Hz, 21 kg ->
 /// 8.29 MN/m).
 pub fn kc_from_frequency(f_hz: f64, mass: f64) -> Result<f64, ContactParamError> {
     positive("contact frequency (Hz)", f_hz)?;
@@ -57,7 +57,7 @@ pub fn kc_from_frequency(f_hz: f64, mass: f64) -> Result<f64, ContactParamError>
 }
 
 /// Contact damping for damping ratio `zeta` of a mass `mass` on stiffness
-/// `kc`: `Cc = 2 zeta sqrt(Kc m)` (SPEC section 3: zeta 0.1 at 58 MN/m ->
+/// `kc`: `Cc = 2 zeta sqrt(Kc m)` (reference-wagon.md section 3: zeta 0.1 at 58 MN/m ->
 /// 6.98 kN s/m with the 21 kg of the source's first estimate).
 pub fn cc_from_damping_ratio(zeta: f64, kc: f64, mass: f64) -> Result<f64, ContactParamError> {
     if !(zeta.is_finite() && zeta >= 0.0) {
@@ -74,7 +74,7 @@ pub fn cc_from_damping_ratio(zeta: f64, kc: f64, mass: f64) -> Result<f64, Conta
 mod tests {
     use super::*;
 
-    /// Table 2.3 of SPEC section 3, typed in again: Kc MN/m, Cc kN s/m, mu0, mu_inf, delta, v_str mm/s.
+    /// Table 2.3 of reference-wagon.md section 3, typed in again: Kc MN/m, Cc kN s/m, mu0, mu_inf, delta, v_str mm/s.
     const TABLE: [(&str, f64, f64, f64, f64, f64, f64); 5] = [
         ("wedge - bolster", 58.0, 6.98, 0.12, 0.10, 1.0, 1.0),
         ("wedge - side frame", 58.0, 6.98, 0.30, 0.25, 1.0, 1.0),

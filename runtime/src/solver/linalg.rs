@@ -131,8 +131,8 @@ impl IterationMatrix {
         );
         // faer's automatic choice picks the simplicial (column by column)
         // factorisation for the wagon's pattern, which the supernodal one
-        // (dense kernels on column blocks) beats by 4.6x there (476 states,
-        // 15 428 nonzeros: 0.53 ms against 2.47 ms per numeric factorisation).
+        // (dense kernels on column blocks) beats there (docs/performance.md,
+        // "Why the solver is set as it is").
         let params = LuSymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()

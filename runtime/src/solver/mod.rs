@@ -1,4 +1,4 @@
-//! Park-method stiff solver with sparse Newton (SPEC section 4).
+//! Park-method stiff solver with sparse Newton (reference-wagon.md section 4).
 //!
 //! - Method: Park's formula, the mean of the variable-step BDF2 and BDF3
 //!   operators, started with BDF1 then BDF2 (`solver/formula.rs` derives the

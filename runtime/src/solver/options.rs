@@ -35,8 +35,8 @@ pub struct ParkOptions {
     /// The rhs has kinks that recur (contacts opening, closing, sticking,
     /// slipping): on a Newton failure halve the step before renewing the
     /// Jacobian, and cap later steps below the step that failed. Pays where
-    /// Jacobians and factorisations are dear (the wagon: 2.6x less CPU;
-    /// `solver/park.rs`, `NEWTON_CAP`).
+    /// Jacobians and factorisations are dear, as in the wagon
+    /// (`solver/park.rs`, `NEWTON_CAP`).
     pub nonsmooth: bool,
     /// Newton's remaining error at which the corrector is accepted, in
     /// units of the error tolerance (the default 0.1 is CVODE's coefficient

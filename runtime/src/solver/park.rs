@@ -20,9 +20,8 @@
 //! remaining error `theta / (1 - theta) |dx|`, which must be below
 //! [`ParkOptions::newton_tol`] in the tolerance-weighted norm (default 0.1,
 //! CVODE's coefficient for BDF, at the top of Hairer and Wanner's range
-//! 0.01..0.1; on the wagon it took a third fewer steps than 0.03 for the
-//! same response; 0.3 saved another 8 % there but moved a response by 3 %
-//! against tight settings: `models::wagon`).
+//! 0.01..0.1; measured on the wagon in docs/performance.md, "Why the
+//! solver is set as it is").
 
 use super::formula::{lagrange_weights, Formula, MAX_STEP_RATIO};
 use super::linalg::IterationMatrix;
@@ -46,13 +45,10 @@ const NEWTON_FAIL_RATIO: f64 = 0.25;
 /// released by [`NEWTON_CAP_RELEASE`] per accepted step. In a vehicle the
 /// kinks recur on the time scale of its motion: the error estimate alone
 /// grows the step back by 1.5 per step into the next failure, and a new
-/// Jacobian does not help a step that straddles a kink. On 4 s of the
-/// wagon's main job the cap took Newton failures from 16 451 to 3 573 and
-/// the CPU time from 26.6 s to 10.9 s (2.4 times the steps, each cheaper);
-/// halving before a new Jacobian then took the Jacobians from 1 707 to 529
-/// and the CPU time down by another third; the response unchanged to the
-/// printed digits. Where a Jacobian and a factorisation cost little
-/// against the steps the cap adds (the rig's 4 wedges) it does not pay.
+/// Jacobian does not help a step that straddles a kink. Where a Jacobian
+/// and a factorisation cost little against the steps the cap adds (the
+/// rig's 4 wedges) it does not pay; the wagon's measurements are in
+/// docs/performance.md, "Why the solver is set as it is".
 const NEWTON_CAP: f64 = 0.5;
 const NEWTON_CAP_RELEASE: f64 = 1.02;
 /// Do not grow the step for gains below this (saves refactorisations).

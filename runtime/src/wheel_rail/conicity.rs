@@ -179,34 +179,102 @@ fn wheel_row(out: &ContactOutput, side: Side) -> WheelRow {
 /// The contact table for y = -y_max ..= y_max in `steps` intervals, by the
 /// virtual penetration method; rolling radii and angles are those of the
 /// patches (normal-force weighted radius, most loaded patch's angle).
+/// A wheel that leaves the rail inside the range is an error; see
+/// [`contact_table_to_edge`] for a table that ends there.
 pub fn contact_table(
     element: &WheelRailElement,
     y_max: f64,
     steps: usize,
     virtual_penetration: f64,
 ) -> Result<Vec<TableRow>, ContactError> {
+    let table = contact_table_to_edge(element, y_max, steps, virtual_penetration)?;
+    match table.ends {
+        Some(end) => Err(end.reason),
+        None => Ok(table.rows),
+    }
+}
+
+/// A contact table that may end before the range asked for.
+#[derive(Clone, Debug)]
+pub struct ContactTable {
+    /// Rows in increasing y.
+    pub rows: Vec<TableRow>,
+    /// Where contact ended inside the range, if it did.
+    pub ends: Option<TableEnd>,
+}
+
+/// Where a table stops short: the first displacements past its rows at
+/// which the wheel leaves the rail (one side or both), and why.
+#[derive(Clone, Debug)]
+pub struct TableEnd {
+    pub below: Option<f64>,
+    pub above: Option<f64>,
+    pub reason: ContactError,
+}
+
+/// As [`contact_table`], but a wheel that leaves the rail ends the table on
+/// that side (worn and hollow wheels, narrow rail heads), as EN 15302's
+/// tables end where contact does. The rows go out from y = 0 both ways.
+pub fn contact_table_to_edge(
+    element: &WheelRailElement,
+    y_max: f64,
+    steps: usize,
+    virtual_penetration: f64,
+) -> Result<ContactTable, ContactError> {
     if steps == 0 || !(y_max > 0.0) || !(virtual_penetration > 0.0) {
         return Err(ContactError(format!(
             "contact table needs y_max > 0, steps > 0 and a positive virtual penetration \
              (got {y_max} m, {steps}, {virtual_penetration} m)"
         )));
     }
-    (0..=steps)
-        .map(|i| {
-            let y = -y_max + 2.0 * y_max * i as f64 / steps as f64;
-            let (pose, out) = virtual_penetration_contact(element, y, virtual_penetration)?;
-            let left = wheel_row(&out, Side::Left);
-            let right = wheel_row(&out, Side::Right);
-            Ok(TableRow {
-                lateral: y,
-                roll: pose.roll,
-                vertical: pose.vertical,
-                delta_r: left.rolling_radius - right.rolling_radius,
-                left,
-                right,
-            })
+    let y_at = |i: usize| -y_max + 2.0 * y_max * i as f64 / steps as f64;
+    let row = |y: f64| -> Result<TableRow, ContactError> {
+        let (pose, out) = virtual_penetration_contact(element, y, virtual_penetration)?;
+        let left = wheel_row(&out, Side::Left);
+        let right = wheel_row(&out, Side::Right);
+        Ok(TableRow {
+            lateral: y,
+            roll: pose.roll,
+            vertical: pose.vertical,
+            delta_r: left.rolling_radius - right.rolling_radius,
+            left,
+            right,
         })
-        .collect()
+    };
+    // From the centre outward, each side until the wheel leaves the rail.
+    let first_up = (0..=steps).find(|&i| y_at(i) >= -1e-15).unwrap_or(steps);
+    let mut reason = None;
+    let mut walk = |indices: &mut dyn Iterator<Item = usize>| -> Result<(Vec<TableRow>, Option<f64>), ContactError> {
+        let mut rows = Vec::new();
+        for i in indices {
+            match row(y_at(i)) {
+                Ok(r) => rows.push(r),
+                Err(e) if e.wheel_left_the_rail() => {
+                    reason.get_or_insert(e);
+                    return Ok((rows, Some(y_at(i))));
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Ok((rows, None))
+    };
+    let (up, above) = walk(&mut (first_up..=steps))?;
+    let (mut down, below) = walk(&mut (0..first_up).rev())?;
+    if up.is_empty() || down.len() + up.len() < 2 {
+        return Err(reason.unwrap_or_else(|| {
+            ContactError("the wheelset has no contact at y = 0".into())
+        }));
+    }
+    down.reverse();
+    down.extend(up);
+    Ok(ContactTable {
+        rows: down,
+        ends: reason.map(|reason| TableEnd {
+            below,
+            above,
+            reason,
+        }),
+    })
 }
 
 /// A rolling-radius difference function, piecewise linear in y.
@@ -304,11 +372,11 @@ impl DeltaR {
             y = y_next;
             x += h;
         }
+        // No oscillation (Delta r flat or not restoring over the
+        // amplitude): an infinite wavelength, the conicity 0 as EN 15302
+        // reports it.
         if found < 2 {
-            return Err(ContactError(format!(
-                "no kinematic oscillation at amplitude {:.2} mm (Delta r does not restore)",
-                amplitude * 1e3
-            )));
+            return Ok(0.0);
         }
         let wavelength = crossings[1];
         Ok(e0 * r0 * (2.0 * PI / wavelength).powi(2))

@@ -1,7 +1,7 @@
 //! The wheel/rail force element of a wheelset: pose and velocities in,
 //! wrench on the wheelset out, with its 6 x 12 partial derivatives.
 //!
-//! Frames: track frame, x forward along the track, y left, z up (SPEC,
+//! Frames: track frame, x forward along the track, y left, z up (reference-wagon.md,
 //! DESIGN.md); the pose convention is that of [`WheelsetState`]. The wrench
 //! is the force and the moment about the wheelset centre exerted by both
 //! rails on the wheelset, in track-frame components; the track receives the
@@ -47,7 +47,7 @@ pub const MAX_WHEELSET_PATCHES: usize = 2 * MAX_PATCHES;
 /// Tangential contact law.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CreepLaw {
-    /// Kalker's FASTSIM with saturation (SPEC section 5).
+    /// Kalker's FASTSIM with saturation (reference-wagon.md section 5).
     #[default]
     Fastsim,
     /// Kalker's linear theory without saturation (for linear stability and as a baseline).
@@ -57,11 +57,11 @@ pub enum CreepLaw {
 /// Material and friction parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactParameters {
-    /// Shear modulus of wheel and rail [Pa] (SPEC section 7: 82 GPa).
+    /// Shear modulus of wheel and rail [Pa] (reference-wagon.md section 7: 82 GPa).
     pub shear_modulus: f64,
-    /// Poisson ratio (SPEC section 7: 0.28).
+    /// Poisson ratio (reference-wagon.md section 7: 0.28).
     pub poisson_ratio: f64,
-    /// Friction coefficient on tread and flange (SPEC section 5: 0.25).
+    /// Friction coefficient on tread and flange (reference-wagon.md section 5: 0.25).
     pub friction: f64,
     pub grid: FastsimGrid,
     pub bound: TractionBound,
@@ -235,7 +235,7 @@ impl WheelRailElement {
         })
     }
 
-    /// S1002 wheels on UIC 60 rails with the SPEC's layout and materials.
+    /// S1002 wheels on UIC 60 rails with the layout of reference-wagon.md section 5 and materials.
     pub fn standard() -> Result<Self, ContactError> {
         Self::new(
             &super::s1002(),

@@ -49,7 +49,7 @@ pub struct FastsimGrid {
 }
 
 impl Default for FastsimGrid {
-    /// SPEC section 5: 10 x 20 cells, as 10 strips of 20 cells along the
+    /// reference-wagon.md section 5: 10 x 20 cells, as 10 strips of 20 cells along the
     /// rolling direction: the marching along x is first-order accurate once
     /// part of the strip slides, so the cells go where they matter (against
     /// 40 x 80, the forces differ by < 0.5 % of mu N this way, by up to 1.3 %

@@ -51,6 +51,18 @@ impl fmt::Display for ContactError {
 
 impl std::error::Error for ContactError {}
 
+/// How a contact search ends when the wheel has run off the profiles: the
+/// closing words of its [`ContactError`].
+const LEFT_THE_RAIL: &str = "the wheel has left the rail";
+
+impl ContactError {
+    /// The wheel touches the rail at the end of a profile: contact ends
+    /// there (a table stops at it), not a fault of the inputs.
+    pub fn wheel_left_the_rail(&self) -> bool {
+        self.0.ends_with(LEFT_THE_RAIL)
+    }
+}
+
 /// Track and wheelset dimensions (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TrackLayout {
@@ -69,7 +81,7 @@ pub struct TrackLayout {
 }
 
 impl Default for TrackLayout {
-    /// SPEC sections 5 and 7: standard gauge 1435 mm measured 14 mm below the
+    /// reference-wagon.md sections 5 and 7: standard gauge 1435 mm measured 14 mm below the
     /// rail top, inclination 1/40, flange back spacing 1360 mm, S1002 datum
     /// 70 mm from the flange back, wheel radius 0.475 m.
     fn default() -> Self {
@@ -389,8 +401,8 @@ impl ContactGeometry {
             if at_edge {
                 return Err(ContactError(format!(
                     "{:?} wheel touches the rail at the edge of the wheel profile or rail \
-                     head (s = {:.1} mm, wheelset y = {:.1} mm, roll = {:.4} rad): the \
-                     wheel has left the rail",
+                     head (s = {:.1} mm, wheelset y = {:.1} mm, roll = {:.4} rad): \
+                     {LEFT_THE_RAIL}",
                     side,
                     s * 1e3,
                     pose.lateral * 1e3,

@@ -1,6 +1,6 @@
-//! Wheel/rail contact: profiles, contact geometry, Hertz, FASTSIM (SPEC section 5).
+//! Wheel/rail contact: profiles, contact geometry, Hertz, FASTSIM (reference-wagon.md section 5).
 //!
-//! Frames (DESIGN.md, SPEC): the track frame has x forward along the track, y
+//! Frames (reference-wagon.md): the track frame has x forward along the track, y
 //! to the left, z up, right-handed, and moves with the nominal forward speed
 //! V. Lengths are in metres, angles in radians, forces in newtons.
 //!

@@ -1,5 +1,5 @@
 //! `wagon hunting`: one run of a hunting vehicle on straight track after a
-//! half-sine lateral irregularity (SPEC section 6): time histories of every
+//! half-sine lateral irregularity (reference-wagon.md section 6): time histories of every
 //! body's coordinates and the contact forces, `summary.json`, plots.
 
 use super::output::{Column, OutputDir, Progress};
@@ -18,7 +18,7 @@ use models::wagon::spring_preloads;
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// The hunting case as the commands take it (SPEC section 6's defaults).
+/// The hunting case as the commands take it (reference-wagon.md section 6's defaults).
 #[derive(clap::Args, Debug)]
 pub struct CaseArgs {
     /// Forward speed.

@@ -151,8 +151,8 @@ impl OutputDir {
         let mut w = BufWriter::new(fs::File::create(&path).map_err(io)?);
         let header: Vec<String> = columns.iter().map(Column::header).collect();
         writeln!(w, "{}", header.join(",")).map_err(io)?;
-        // Shortest text that reads back to the same f64 (zmij: several
-        // times faster than `to_string`, which took a tenth of a rig run).
+        // Shortest text that reads back to the same f64 (zmij, being
+        // faster than `to_string` on the large tables of a rig run).
         let mut number = zmij::Buffer::new();
         let mut line = String::new();
         for row in 0..rows {

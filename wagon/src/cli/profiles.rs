@@ -1,5 +1,5 @@
 //! `wagon profiles`: the contact geometry of a wheel and rail profile pair
-//! (SPEC section 5): a table against the wheelset's lateral displacement
+//! (reference-wagon.md section 5): a table against the wheelset's lateral displacement
 //! (rolling-radius difference, contact angles, contact positions, number
 //! of patches), the equivalent conicity against the amplitude (EN 15302:
 //! harmonic linearisation and the Klingel wavelength), `summary.json` and
@@ -12,7 +12,7 @@
 use std::path::{Path, PathBuf};
 
 use runtime::wheel_rail::conicity::{
-    contact_table, rigid_contact, static_penetration, DeltaR, TableRow,
+    contact_table_to_edge, rigid_contact, static_penetration, DeltaR, TableEnd, TableRow,
 };
 use runtime::wheel_rail::{
     read_rail, read_wheel, s1002, uic60, ContactParameters, RailProfile, TrackLayout, WheelProfile,
@@ -84,6 +84,22 @@ struct Summary {
     flange_contact_right_m: Option<f64>,
     /// Lateral displacements (y >= 0) where the left wheel has two patches.
     two_point_left_m: Vec<f64>,
+    /// The table's range: it ends short of --max-displacement where a
+    /// wheel leaves the rail (`table_end_note` says where and why).
+    table_from_m: f64,
+    table_to_m: f64,
+    table_end_note: Option<String>,
+}
+
+/// Where the table stopped short of the range asked for, in words.
+fn end_note(end: &TableEnd) -> String {
+    let at = |y: Option<f64>| y.map(|y| format!("{:.2} mm", y * 1e3));
+    let sides: Vec<String> = [at(end.below), at(end.above)].into_iter().flatten().collect();
+    format!(
+        "the table ends where contact does, at y = {}: {}",
+        sides.join(" and "),
+        end.reason
+    )
 }
 
 fn wheel_profile(name: &str) -> Result<WheelProfile, CliError> {
@@ -129,14 +145,25 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let failed = |e: runtime::wheel_rail::ContactError| CliError::Failed(e.to_string());
     let penetration = static_penetration(&element, args.wheel_load).map_err(failed)?;
     let steps = (2.0 * args.max_displacement / STEP).round() as usize;
-    let table =
-        contact_table(&element, args.max_displacement, steps, penetration).map_err(failed)?;
-    let centre = &table[steps / 2];
+    let contact =
+        contact_table_to_edge(&element, args.max_displacement, steps, penetration)
+            .map_err(failed)?;
+    let table = contact.rows;
+    let note = contact.ends.as_ref().map(end_note);
+    if let Some(note) = &note {
+        eprintln!("wagon profiles: {note}");
+    }
+    let centre_index = table
+        .iter()
+        .position(|r| r.lateral >= -1e-15)
+        .unwrap_or(0);
+    let centre = &table[centre_index];
     let e0 = 0.5 * (centre.left.lateral - centre.right.lateral);
     let delta_r = DeltaR::from_table(&table).map_err(failed)?;
 
-    // Conicity against amplitude.
-    let amplitudes: Vec<f64> = (1..=(args.max_displacement / 0.25e-3) as usize)
+    // Conicity against amplitude, as far as the table reaches both ways.
+    let reach = delta_r.max_amplitude().min(args.max_displacement);
+    let amplitudes: Vec<f64> = (1..=(reach / 0.25e-3 + 1e-9) as usize)
         .map(|k| k as f64 * 0.25e-3)
         .collect();
     let mut klingel = Vec::with_capacity(amplitudes.len());
@@ -150,12 +177,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         harmonic.push(delta_r.harmonic_conicity(a).map_err(failed)?);
     }
     let at_3mm = |f: &dyn Fn(f64) -> Result<f64, runtime::wheel_rail::ContactError>| {
-        if args.max_displacement >= SUMMARY_AMPLITUDE {
-            f(SUMMARY_AMPLITUDE).map_err(failed)
-        } else {
+        if args.max_displacement < SUMMARY_AMPLITUDE {
             Err(CliError::BadInput(
                 "--max-displacement must be at least 3 mm for the conicity at 3 mm".into(),
             ))
+        } else if reach < SUMMARY_AMPLITUDE {
+            Err(CliError::Failed(format!(
+                "contact reaches only {:.2} mm, short of the 3 mm of the conicity summary ({})",
+                reach * 1e3,
+                note.as_deref().unwrap_or("")
+            )))
+        } else {
+            f(SUMMARY_AMPLITUDE).map_err(failed)
         }
     };
     let conicity_3mm_klingel = at_3mm(&|a| delta_r.klingel_conicity(a, e0, args.wheel_radius))?;
@@ -199,11 +232,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         conicity_3mm_harmonic,
         flange_contact_left_m,
         flange_contact_right_m,
-        two_point_left_m: table[steps / 2..]
+        two_point_left_m: table[centre_index..]
             .iter()
             .filter(|r| r.left.patches >= 2)
             .map(|r| r.lateral)
             .collect(),
+        table_from_m: table[0].lateral,
+        table_to_m: table[table.len() - 1].lateral,
+        table_end_note: note.clone(),
     };
     out.write_json("summary.json", &summary)?;
     plots(&out, &element, &table, &summary, &mm, &klingel, &harmonic)?;
@@ -458,7 +494,7 @@ mod tests {
     }
 
     /// The command writes its table, summary and plots, with the flange
-    /// onset of SPEC section 5 (about 6-7 mm) on both sides.
+    /// onset of reference-wagon.md section 5 (about 6-7 mm) on both sides.
     #[test]
     fn writes_results() {
         let out = std::env::temp_dir().join(format!("wagon-profiles-{}", std::process::id()));

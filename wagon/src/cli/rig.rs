@@ -1,5 +1,5 @@
 //! `wagon rig` (one run of the friction-wedge rig) and `wagon rig-study`
-//! (the source's contact-parameter study, SPEC sections 3-4).
+//! (the source's contact-parameter study, reference-wagon.md sections 3-4).
 
 use super::output::{Column, OutputDir, Progress};
 use super::CliError;

@@ -1,5 +1,5 @@
 //! `wagon rig-study`: the source's contact-parameter study on the rig
-//! (SPEC sections 3-4) in one command: nine runs, overlaid loops like its
+//! (reference-wagon.md sections 3-4) in one command: nine runs, overlaid loops like its
 //! Figures 2.4-2.6, and `study.json` with the measures its findings are
 //! checked on.
 
@@ -20,7 +20,7 @@ pub struct StudyArgs {
 }
 
 /// Contact stiffnesses of the source's study: the 100 Hz estimate, 7x and
-/// 20x it (SPEC section 3), N/m; damping ratios.
+/// 20x it (reference-wagon.md section 3), N/m; damping ratios.
 const STUDY_KC: [f64; 3] = [8.29e6, 58e6, 165.8e6];
 const STUDY_ZETA: [f64; 2] = [0.01, 0.1];
 /// Bolster speed, as a fraction of its peak, above which the ringing is

@@ -1,5 +1,5 @@
 //! `wagon springs [--json]`: the wedge spring set and the bolster spring nest
-//! (SPEC section 2, Table 2.2) from their coil designs, with the inputs used.
+//! (reference-wagon.md section 2, Table 2.2) from their coil designs, with the inputs used.
 
 use super::CliError;
 use runtime::springs::{
@@ -46,15 +46,15 @@ struct Inputs {
     nest_positions: Vec<SetPosition>,
 }
 
-/// Masses of SPEC section 1, Table 1, kg.
+/// Masses of Table 2.1 (reference-wagon.md section 1), kg.
 const BOLSTER_MASS: f64 = 596.0;
 const CAR_BODY_EMPTY_MASS: f64 = 12_400.0;
 const CARGO_MASS: f64 = 58_000.0;
-/// The source's resonance figures (SPEC section 4), Hz.
+/// The source's resonance figures (reference-wagon.md section 4), Hz.
 const SOURCE_EMPTY_HZ: f64 = 5.47;
 const SOURCE_LOADED_HZ: f64 = 2.41;
 
-/// The bolster's bounce resonance on the rig from these springs (SPEC section 4).
+/// The bolster's bounce resonance on the rig from these springs (reference-wagon.md section 4).
 #[derive(Serialize)]
 struct BounceResonance {
     empty_hz: f64,
@@ -117,7 +117,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 
 fn table(r: &Report) -> String {
     let mut out = String::from(
-        "Spring sets of the three-piece bogie (SPEC section 2, Table 2.2)\n\n\
+        "Spring sets of the three-piece bogie (reference-wagon.md section 2, Table 2.2)\n\n\
          A set is an inner and an outer coil in parallel:\n\
          coil     d [mm]  R [mm]      n  H [mm]  E [GPa]    nu\n",
     );
@@ -165,7 +165,7 @@ fn table(r: &Report) -> String {
     let b = &r.bolster_bounce;
     out += &format!(
         "\nBolster bounce on the rig, sqrt((2 K_zb + 4 K_zw) / (m_b + 0.5 m_c)) / (2 pi)\n\
-         (SPEC section 4; m_b = {:.0} kg, m_c = {:.0} kg empty, + {:.0} kg cargo):\n\
+         (reference-wagon.md section 4; m_b = {:.0} kg, m_c = {:.0} kg empty, + {:.0} kg cargo):\n\
          \x20 empty  {:.2} Hz (source: {:.2} Hz)\n\
          \x20 loaded {:.2} Hz (source: {:.2} Hz)\n",
         b.bolster_mass,

@@ -1,0 +1,549 @@
+//! `wagon figures`: the documented figures, written from the runs that
+//! produce them. Each case runs as the user would run it (this program,
+//! its own results folder under `--out`), and the tables between
+//! `<!-- figures:NAME begin -->` and `<!-- figures:NAME end -->` in
+//! `docs/validation.md` and `docs/performance.md` are written from the
+//! cases' `summary.json` files, stamped with the commit. `--check` writes
+//! nothing and fails when a documented figure differs from what the code
+//! now computes (README's test command runs it on the quick cases).
+
+use super::CliError;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Compare the documents with the runs instead of writing them; exit 1
+    /// naming each figure that differs.
+    #[arg(long)]
+    pub check: bool,
+    /// Only the quick cases (seconds): springs, profiles, the rig. Without
+    /// it the main job also runs on the three backends (a few minutes).
+    #[arg(long)]
+    pub quick: bool,
+    /// The documentation folder.
+    #[arg(long, default_value = "docs")]
+    pub docs: PathBuf,
+    /// Where the cases' results folders go.
+    #[arg(long, default_value = "out/figures")]
+    pub out: PathBuf,
+}
+
+/// A run whose `summary.json` feeds the documents.
+struct Case {
+    name: &'static str,
+    args: &'static [&'static str],
+    quick: bool,
+    /// The command prints its summary as JSON (no results folder).
+    json_on_stdout: bool,
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "springs",
+        args: &["springs", "--json"],
+        quick: true,
+        json_on_stdout: true,
+    },
+    Case {
+        name: "profiles",
+        args: &["profiles"],
+        quick: true,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "rig-vertical-empty",
+        args: &["rig", "--direction", "vertical", "--load", "empty"],
+        quick: true,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "rig-vertical-loaded",
+        args: &["rig", "--direction", "vertical", "--load", "loaded"],
+        quick: true,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "rig-lateral-loaded",
+        args: &["rig", "--direction", "lateral", "--load", "loaded"],
+        quick: true,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "main-compiled",
+        args: &["hunting", "--backend", "compiled"],
+        quick: false,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "main-jit",
+        args: &["hunting", "--backend", "jit"],
+        quick: false,
+        json_on_stdout: false,
+    },
+    Case {
+        name: "main-interpreter",
+        args: &["hunting", "--backend", "interpreter"],
+        quick: false,
+        json_on_stdout: false,
+    },
+];
+
+/// The cases' summaries by case name.
+type Runs = BTreeMap<&'static str, Value>;
+
+/// One row of a generated table. A row that is not `checked` (a wall
+/// time) is written but `--check` compares only its first cell.
+struct Row {
+    cells: Vec<String>,
+    checked: bool,
+}
+
+/// A generated table: its marker name, its document, its header.
+struct Block {
+    name: &'static str,
+    doc: &'static str,
+    quick: bool,
+    header: &'static [&'static str],
+    rows: fn(&Runs) -> Result<Vec<Row>, String>,
+}
+
+const BLOCKS: &[Block] = &[
+    Block {
+        name: "quick-cases",
+        doc: "validation.md",
+        quick: true,
+        header: &["figure", "independent value", "computed", "reproduced by"],
+        rows: quick_rows,
+    },
+    Block {
+        name: "main-job",
+        doc: "validation.md",
+        quick: false,
+        header: &["figure", "reference (section 6)", "computed", "reproduced by"],
+        rows: main_job_rows,
+    },
+    Block {
+        name: "backends",
+        doc: "performance.md",
+        quick: false,
+        header: &["main job (`wagon hunting --backend B`)", "compiled", "jit", "interpreter"],
+        rows: backend_rows,
+    },
+];
+
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let blocks: Vec<&Block> = BLOCKS.iter().filter(|b| b.quick || !args.quick).collect();
+    // Every document and marker first: a typo should not cost the runs.
+    let mut docs: BTreeMap<&str, String> = BTreeMap::new();
+    for b in &blocks {
+        if !docs.contains_key(b.doc) {
+            let path = args.docs.join(b.doc);
+            let text = fs::read_to_string(&path).map_err(|e| {
+                CliError::BadInput(format!(
+                    "--docs: {}: {e}; run from the repository's root or give --docs",
+                    path.display()
+                ))
+            })?;
+            docs.insert(b.doc, text);
+        }
+        block_span(&docs[b.doc], b.name)
+            .map_err(|e| CliError::BadInput(format!("--docs: {}: {e}", b.doc)))?;
+    }
+    let runs = run_cases(args)?;
+    let commit = commit(&args.docs);
+    let mut stale = Vec::new();
+    for b in &blocks {
+        let rows = (b.rows)(&runs).map_err(CliError::Failed)?;
+        let text = docs.get_mut(b.doc).expect("read above");
+        let (start, end) = block_span(text, b.name).map_err(CliError::Failed)?;
+        if args.check {
+            stale.extend(
+                differences(&text[start..end], &rows)
+                    .into_iter()
+                    .map(|d| format!("{} ({}): {d}", b.doc, b.name)),
+            );
+        } else {
+            let body = render(b, &rows, &commit);
+            text.replace_range(start..end, &body);
+        }
+    }
+    if args.check {
+        if stale.is_empty() {
+            println!(
+                "the documented figures of {} tables agree with the runs",
+                blocks.len()
+            );
+            return Ok(());
+        }
+        return Err(CliError::Failed(format!(
+            "documented figures differ from what the code computes (run `wagon figures{}` \
+             and review the change):\n  {}",
+            if args.quick { " --quick" } else { "" },
+            stale.join("\n  ")
+        )));
+    }
+    for (doc, text) in &docs {
+        let path = args.docs.join(doc);
+        fs::write(&path, text).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// Runs each case with this program and reads its summary.
+fn run_cases(args: &Args) -> Result<Runs, CliError> {
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::Failed(format!("cannot find this program: {e}")))?;
+    let mut runs = Runs::new();
+    for case in CASES.iter().filter(|c| c.quick || !args.quick) {
+        let dir = args.out.join(case.name);
+        fs::create_dir_all(&dir).map_err(|e| {
+            CliError::BadInput(format!(
+                "--out: cannot create {}: {e}; give --out a folder that can be written",
+                dir.display()
+            ))
+        })?;
+        let mut command = Command::new(&exe);
+        command.args(case.args);
+        if !case.json_on_stdout {
+            command.arg("--out").arg(&dir);
+        }
+        eprintln!("figures: wagon {}", case.args.join(" "));
+        let output = command
+            .output()
+            .map_err(|e| CliError::Failed(format!("wagon {}: {e}", case.args.join(" "))))?;
+        if !output.status.success() {
+            return Err(CliError::Failed(format!(
+                "wagon {} failed: {}",
+                case.args.join(" "),
+                String::from_utf8_lossy(&output.stderr).trim()
+            )));
+        }
+        let summary = dir.join("summary.json");
+        if case.json_on_stdout {
+            fs::write(&summary, &output.stdout)
+                .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
+        }
+        let text = fs::read_to_string(&summary)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
+        let value = serde_json::from_str(&text)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
+        runs.insert(case.name, value);
+    }
+    Ok(runs)
+}
+
+/// The commit of the documents' working tree, as `git` names it.
+fn commit(docs: &Path) -> String {
+    Command::new("git")
+        .args(["rev-parse", "--short=10", "HEAD"])
+        .current_dir(docs)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".to_string())
+}
+
+fn begin_marker(name: &str) -> String {
+    format!("<!-- figures:{name} begin")
+}
+
+fn end_marker(name: &str) -> String {
+    format!("<!-- figures:{name} end -->")
+}
+
+/// The byte range of the block's body: after its begin line, up to its end
+/// marker.
+fn block_span(text: &str, name: &str) -> Result<(usize, usize), String> {
+    let begin = begin_marker(name);
+    let end = end_marker(name);
+    let b = text
+        .find(&begin)
+        .ok_or_else(|| format!("no `{begin} -->` marker"))?;
+    let body = b + text[b..].find('\n').ok_or("the begin marker ends the file")? + 1;
+    let e = text[body..]
+        .find(&end)
+        .ok_or_else(|| format!("no `{end}` marker after `{begin}`"))?;
+    Ok((body, body + e))
+}
+
+/// The commit stamp line: not compared by `--check`.
+const STAMP: &str = "Written by `wagon figures` from the runs' `summary.json` at commit ";
+
+fn row_line(cells: &[String]) -> String {
+    format!("| {} |", cells.join(" | "))
+}
+
+fn render(block: &Block, rows: &[Row], commit: &str) -> String {
+    let mut out = format!("{STAMP}{commit}.\n\n");
+    out.push_str(&row_line(
+        &block.header.iter().map(|h| h.to_string()).collect::<Vec<_>>(),
+    ));
+    out.push('\n');
+    out.push_str(&row_line(&vec!["---".to_string(); block.header.len()]));
+    out.push('\n');
+    for r in rows {
+        out.push_str(&row_line(&r.cells));
+        out.push('\n');
+    }
+    out
+}
+
+/// What differs between a document's block and freshly computed rows.
+fn differences(body: &str, rows: &[Row]) -> Vec<String> {
+    // The table's data rows: after the header and its rule.
+    let lines: Vec<&str> = body
+        .lines()
+        .filter(|l| l.starts_with('|'))
+        .skip(2)
+        .collect();
+    let mut out = Vec::new();
+    if lines.len() != rows.len() {
+        out.push(format!(
+            "{} rows in the document, {} computed",
+            lines.len(),
+            rows.len()
+        ));
+    }
+    for (line, row) in lines.iter().zip(rows) {
+        let now = row_line(&row.cells);
+        let same = if row.checked {
+            *line == now
+        } else {
+            line.split('|').nth(1) == now.split('|').nth(1)
+        };
+        if !same {
+            out.push(format!("document `{line}`, computed `{now}`"));
+        }
+    }
+    out
+}
+
+/// The number at `path` (dotted keys) in a summary.
+fn number(runs: &Runs, case: &str, path: &str) -> Result<f64, String> {
+    let mut v = runs
+        .get(case)
+        .ok_or_else(|| format!("case {case} did not run"))?;
+    for key in path.split('.') {
+        v = v
+            .get(key)
+            .ok_or_else(|| format!("{case}/summary.json has no {path}"))?;
+    }
+    v.as_f64()
+        .ok_or_else(|| format!("{case}/summary.json: {path} is not a number"))
+}
+
+fn row(cells: [&str; 4], computed: String) -> Row {
+    Row {
+        cells: vec![
+            cells[0].to_string(),
+            cells[1].to_string(),
+            computed,
+            cells[3].to_string(),
+        ],
+        checked: true,
+    }
+}
+
+fn quick_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let n = |case: &str, path: &str| number(runs, case, path);
+    let springs = "`wagon springs`";
+    let k = |path: &str, scale: f64, unit: &str, digits: usize| -> Result<String, String> {
+        Ok(format!("{:.digits$} {unit}", n("springs", path)? / scale))
+    };
+    let energy = |case: &str| n(case, "dissipated_energy_per_cycle");
+    Ok(vec![
+        row(
+            ["wedge spring set, k_z", "Table 2.2: 585 kN/m (583 checked)", "", springs],
+            k("wedge_spring.kz", 1e3, "kN/m", 1)?,
+        ),
+        row(
+            ["wedge spring set, k_x = k_y", "Table 2.2: 479 kN/m (478 checked)", "", springs],
+            k("wedge_spring.kx", 1e3, "kN/m", 1)?,
+        ),
+        row(
+            ["wedge spring set, k_theta = k_beta", "Table 2.2: 12 kN m/rad (11.8 checked)", "", springs],
+            k("wedge_spring.ktheta", 1e3, "kN m/rad", 2)?,
+        ),
+        row(
+            ["wedge spring set, k_psi", "Table 2.2: 5 kN m/rad (4.5 checked)", "", springs],
+            k("wedge_spring.kpsi", 1e3, "kN m/rad", 2)?,
+        ),
+        row(
+            ["bolster nest, k_z", "Table 2.2: 2 930 kN/m", "", springs],
+            k("bolster_nest.kz", 1e3, "kN/m", 0)?,
+        ),
+        row(
+            ["bolster nest, k_x = k_y", "Table 2.2: 2 397 kN/m", "", springs],
+            k("bolster_nest.kx", 1e3, "kN/m", 0)?,
+        ),
+        row(
+            ["bolster nest, k_theta / k_beta", "Table 2.2: 73 / 97 kN m/rad", "", springs],
+            format!(
+                "{:.1} / {:.1} kN m/rad",
+                n("springs", "bolster_nest.ktheta")? / 1e3,
+                n("springs", "bolster_nest.kbeta")? / 1e3
+            ),
+        ),
+        row(
+            ["bolster nest, k_psi", "Table 2.2: 25 kN m/rad", "", springs],
+            k("bolster_nest.kpsi", 1e3, "kN m/rad", 1)?,
+        ),
+        row(
+            ["bolster bounce, empty / loaded", "section 4: 5.47 / 2.41 Hz", "", springs],
+            format!(
+                "{:.2} / {:.2} Hz",
+                n("springs", "bolster_bounce.empty_hz")?,
+                n("springs", "bolster_bounce.loaded_hz")?
+            ),
+        ),
+        row(
+            [
+                "S1002 on UIC 60, 1/40: equivalent conicity at 3 mm, Klingel",
+                "EN 15302's harmonic linearisation of the same Delta r",
+                "",
+                "`wagon profiles`",
+            ],
+            format!(
+                "{:.3} against {:.3}",
+                n("profiles", "conicity_3mm_klingel")?,
+                n("profiles", "conicity_3mm_harmonic")?
+            ),
+        ),
+        row(
+            [
+                "S1002 on UIC 60: flange contact from",
+                "section 5: 6.7 mm",
+                "",
+                "`wagon profiles`",
+            ],
+            format!(
+                "{:.2} / {:.2} mm (left / right)",
+                n("profiles", "flange_contact_left_m")? * 1e3,
+                n("profiles", "flange_contact_right_m")? * 1e3
+            ),
+        ),
+        row(
+            [
+                "rig, vertical 5 mm: energy per cycle, empty / loaded",
+                "section 4: more dissipated loaded than empty",
+                "",
+                "`wagon rig --direction vertical --load empty` and `loaded`",
+            ],
+            format!(
+                "{:.1} / {:.1} J",
+                energy("rig-vertical-empty")?,
+                energy("rig-vertical-loaded")?
+            ),
+        ),
+        row(
+            [
+                "rig, lateral 5 mm at 1 Hz, loaded: force on the bolster",
+                "section 4: within about +-30 kN",
+                "",
+                "`wagon rig --direction lateral --load loaded`",
+            ],
+            format!(
+                "{:.1} .. {:.1} kN",
+                n("rig-lateral-loaded", "lateral_force_min")? / 1e3,
+                n("rig-lateral-loaded", "lateral_force_max")? / 1e3
+            ),
+        ),
+    ])
+}
+
+fn main_job_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let n = |path: &str| number(runs, "main-compiled", path);
+    let cmd = "`wagon` (the main job)";
+    Ok(vec![
+        row(
+            ["leading wheelset amplitude, 23 m/s after 5 mm", "about 7 mm, held by the flange", "", cmd],
+            format!("{:.2} mm", n("amplitude_m")? * 1e3),
+        ),
+        row(
+            ["peak lateral velocity", "about 150 mm/s", "", cmd],
+            format!("{:.0} mm/s", n("peak_lateral_velocity_m_per_s")? * 1e3),
+        ),
+        row(
+            ["frequency of the limit cycle", "not given", "", cmd],
+            format!("{:.2} Hz", n("frequency_hz")?),
+        ),
+        row(
+            ["share of the window in flange contact", "the flange holds the cycle", "", cmd],
+            format!("{:.0} %", n("flange_contact_share")? * 100.0),
+        ),
+    ])
+}
+
+fn backend_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let backends = ["main-compiled", "main-jit", "main-interpreter"];
+    let base = number(runs, backends[0], "wall_time_s")?;
+    let mut wall = vec!["the run's wall time".to_string()];
+    let mut result = vec!["steps, amplitude, peak lateral velocity".to_string()];
+    for b in backends {
+        let t = number(runs, b, "wall_time_s")?;
+        wall.push(if b == backends[0] {
+            format!("{t:.1} s")
+        } else {
+            format!("{t:.1} s ({:.2}x)", t / base)
+        });
+        result.push(format!(
+            "{}, {:.2} mm, {:.0} mm/s",
+            number(runs, b, "solver.steps")?,
+            number(runs, b, "amplitude_m")? * 1e3,
+            number(runs, b, "peak_lateral_velocity_m_per_s")? * 1e3
+        ));
+    }
+    Ok(vec![
+        Row {
+            cells: wall,
+            checked: false,
+        },
+        Row {
+            cells: result,
+            checked: true,
+        },
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DOC: &str = "intro\n<!-- figures:t begin -->\nstamp\n\n| a | b |\n|---|---|\n| x | 1 |\n| t | 2 s |\n<!-- figures:t end -->\nafter\n";
+
+    fn rows(one: &str, time: &str) -> Vec<Row> {
+        vec![
+            Row {
+                cells: vec!["x".into(), one.into()],
+                checked: true,
+            },
+            Row {
+                cells: vec!["t".into(), time.into()],
+                checked: false,
+            },
+        ]
+    }
+
+    #[test]
+    fn a_changed_figure_is_stale_and_a_changed_wall_time_is_not() {
+        let (s, e) = block_span(DOC, "t").unwrap();
+        assert!(differences(&DOC[s..e], &rows("1", "9 s")).is_empty());
+        let d = differences(&DOC[s..e], &rows("1.5", "2 s"));
+        assert_eq!(d, vec!["document `| x | 1 |`, computed `| x | 1.5 |`"]);
+        let d = differences(&DOC[s..e], &rows("1", "2 s")[..1]);
+        assert_eq!(d[0], "2 rows in the document, 1 computed");
+    }
+
+    #[test]
+    fn a_missing_marker_is_named() {
+        assert!(block_span(DOC, "u").unwrap_err().contains("figures:u begin"));
+        let cut = &DOC[..DOC.find("<!-- figures:t end").unwrap()];
+        assert!(block_span(cut, "t").unwrap_err().contains("figures:t end"));
+    }
+}
