@@ -1,9 +1,16 @@
 //! Bad input gets an error, never a panic: a valid model with one or two
-//! words deleted, repeated or replaced by another word of the language must
-//! either parse or be rejected with a spanned error.
+//! words deleted, repeated or replaced by another word of the language goes
+//! through the whole compile, as a model file does (`parse_text`: lex,
+//! parse, checks, IR; then the mechanics and the emitted code). Each stage
+//! either accepts it or rejects it with an error: a parse error spanned on
+//! the file's text (a line and column in it), a mechanics error with a
+//! message. The edits are counted by outcome, so a change that makes every
+//! edit fail at the lexer (and the deeper stages untested) fails the test.
 
-use codegen::dsl::parse_model;
+use codegen::dsl::{parse_model, parse_text};
+use codegen::{mechanics, model_emit};
 use proptest::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 const MODEL: &str = r#"
 pub struct Rig;
@@ -40,7 +47,7 @@ template wedge(s: side, e: end) {
     output z = wedge.z;
 }
 instance wedge_left_front = wedge(left, front);
-element wr: wheel_rail(ground.rail -> wheelset.axle) { params: (speed, 0.25) }
+element wr: wheel_rail(ground.rail -> wheelset.axle) { params: (speed, 0, 9 m, 0, 0) }
 output force = sum(wedge_*.column.fz) + 2 * bolster.z / 1 m * 1 N;
 "#;
 
@@ -162,17 +169,74 @@ fn the_unedited_model_parses() {
     parse_model(tokens).expect("the fuzz model parses");
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
-    #[test]
-    fn edited_models_never_panic(edits in proptest::collection::vec(edit(), 1..3)) {
-        let mut w = words();
-        for e in &edits {
-            apply(&mut w, e);
-        }
-        // Edits that unbalance brackets do not lex: nothing reaches the parser.
-        if let Ok(tokens) = w.join(" ").parse::<proc_macro2::TokenStream>() {
-            let _ = parse_model(tokens);
-        }
+/// Edits that ended at each stage: not lexed, parse error, mechanics
+/// error, compiled and emitted.
+static OUTCOMES: [AtomicUsize; 4] = [const { AtomicUsize::new(0) }; 4];
+
+/// Cases of the property (bounded for the test suite; `PROPTEST_CASES`
+/// raises it for a longer run, docs/validation.md).
+const CASES: u32 = 3000;
+
+/// The model text without its `pub struct` line, as a model file holds it.
+fn file_text(words: &[String]) -> String {
+    let text = words.join(" ");
+    text.trim_start()
+        .strip_prefix("pub struct Rig ;")
+        .map(str::to_string)
+        .unwrap_or(text)
+}
+
+fn compile_edited(edits: &[Edit]) {
+    let mut w = words();
+    for e in edits {
+        apply(&mut w, e);
     }
+    let text = file_text(&w);
+    let lines = text.lines().count().max(1);
+    let stage = match parse_text(&text, "Rig", std::path::Path::new(".")) {
+        Err(e) => {
+            // Spanned on the text: the error's line is one of the file's.
+            let line = e.span().start().line;
+            assert!(line <= lines, "error at line {line} of {lines}: {e}");
+            assert!(!e.to_string().is_empty());
+            if e.to_string().contains("does not lex") { 0 } else { 1 }
+        }
+        Ok(parsed) => match mechanics::compile(&parsed.model) {
+            Err(e) => {
+                assert!(!e.to_string().is_empty());
+                2
+            }
+            Ok(compiled) => {
+                let code = model_emit::emit_model(&compiled, &parsed.source, quote::quote!(pub));
+                assert!(!code.is_empty());
+                3
+            }
+        },
+    };
+    OUTCOMES[stage].fetch_add(1, Ordering::Relaxed);
+}
+
+#[test]
+fn edited_models_never_panic_and_reach_every_stage() {
+    let config = ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|c| c.parse().ok())
+            .unwrap_or(CASES),
+        ..ProptestConfig::default()
+    };
+    proptest!(config, |(edits in proptest::collection::vec(edit(), 1..3))| {
+        compile_edited(&edits);
+    });
+    let counts: Vec<usize> = OUTCOMES.iter().map(|c| c.load(Ordering::Relaxed)).collect();
+    eprintln!("edits: {} not lexed, {} parse errors, {} mechanics errors, {} compiled", counts[0], counts[1], counts[2], counts[3]);
+    // Edits reach the parser and get through to the emitted code (about
+    // 1.5 % of them; a mechanics error is rarer still).
+    assert!(counts[1] > 0 && counts[3] > 0, "{counts:?}");
+}
+
+#[test]
+fn the_unedited_model_compiles() {
+    let parsed = parse_text(&file_text(&words()), "Rig", std::path::Path::new(".")).expect("parses");
+    if let Err(e) = mechanics::compile(&parsed.model) { panic!("{e}") }
 }

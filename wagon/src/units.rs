@@ -755,4 +755,80 @@ mod tests {
         // "t" (tonne) takes no prefix: "kt" is not a unit here.
         assert!(mass("1 kt").is_err());
     }
+
+    /// Fuzzing the unit parser: quantities as users write them, damaged
+    /// (a character deleted, doubled or replaced), and arbitrary text. Never
+    /// a panic; an accepted value is finite and of the kind asked for; a
+    /// refusal says why. Bounded for the test suite; `PROPTEST_CASES`
+    /// raises it.
+    mod fuzz {
+        use super::super::*;
+        use proptest::prelude::*;
+
+        const WRITTEN: &[&str] = &[
+            "58MN/m", "5 mm", "23m/s", "1/40", "5.47Hz", "0.3", "10%", "6.98 kN s/m",
+            "12 kN m/rad", "37.5 deg", "206GPa", "9.81 m/s2", "58t", "-30mm", "1e-3 s",
+        ];
+
+        fn config() -> ProptestConfig {
+            ProptestConfig {
+                cases: std::env::var("PROPTEST_CASES")
+                    .ok()
+                    .and_then(|c| c.parse().ok())
+                    .unwrap_or(2000),
+                ..ProptestConfig::default()
+            }
+        }
+
+        fn check(text: &str) {
+            match parse(text) {
+                Ok(q) => assert!(q.si.is_finite(), "{text}: {}", q.si),
+                Err(e) => assert!(!e.to_string().is_empty()),
+            }
+            for kind in Kind::ALL {
+                match parse_as(text, kind) {
+                    Ok(v) => {
+                        assert!(v.is_finite(), "{text}: {v}");
+                        assert_eq!(parse(text).unwrap().dimension, kind.dimension(), "{text}");
+                    }
+                    Err(e) => assert!(!e.to_string().is_empty()),
+                }
+            }
+            for unit in ["m", "N/m", "N s/m", "1 (dimensionless)", "kg m^2"] {
+                if let Ok(v) = parse_in(text, unit) {
+                    assert!(v.is_finite(), "{text} in {unit}: {v}");
+                }
+            }
+        }
+
+        proptest! {
+            #![proptest_config(config())]
+            #[test]
+            fn damaged_quantities_never_panic(
+                which in 0..WRITTEN.len(),
+                at in any::<usize>(),
+                how in 0..3u8,
+                with in proptest::char::any(),
+            ) {
+                let mut chars: Vec<char> = WRITTEN[which].chars().collect();
+                let i = at % chars.len();
+                match how {
+                    0 => { chars.remove(i); }
+                    1 => chars.insert(i, chars[i]),
+                    _ => chars[i] = with,
+                }
+                check(&chars.into_iter().collect::<String>());
+            }
+
+            #[test]
+            fn arbitrary_text_never_panics(text in "\\PC{0,24}") {
+                check(&text);
+            }
+
+            #[test]
+            fn numbers_with_units_never_panic(n in proptest::num::f64::ANY, unit in "[a-zA-Z/ ^2%°µ]{0,8}") {
+                check(&format!("{n}{unit}"));
+            }
+        }
+    }
 }
