@@ -170,6 +170,30 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
     fs::rename(&tmp, path).map_err(|e| io_error(path, e))
 }
 
+/// Removes the temporary files a killed run left in `dir` (a writer's
+/// process id is in the name; those of running processes are kept, where
+/// the system shows which are running).
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    let proc = Path::new("/proc");
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !(name.starts_with('.') && name.ends_with(".tmp")) {
+            continue;
+        }
+        let pid = name.rsplit('.').nth(2).and_then(|p| p.parse::<u32>().ok());
+        let running = match pid {
+            Some(pid) if proc.is_dir() => proc.join(pid.to_string()).exists(),
+            _ => true,
+        };
+        if !running {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+}
+
 const SETTINGS_FILE: &str = "sweep.json";
 const CASES: &str = "cases";
 
@@ -192,6 +216,8 @@ impl SweepDir {
         settings.check()?;
         let cases = path.join(CASES);
         fs::create_dir_all(&cases).map_err(|e| io_error(&cases, e))?;
+        remove_stale_temporaries(path);
+        remove_stale_temporaries(&cases);
         if path.join(SETTINGS_FILE).exists() {
             let old = Self::read_settings(path)?;
             if &old != settings {
