@@ -11,6 +11,19 @@ pub const MAX_OPS_PER_FN: usize = 2000;
 
 /// The Rust items of a model. `source` is the model's DSL text, kept in the
 /// type (`SOURCE`) so tests can run the same model through the interpreter.
+/// A range's end as code: the open ends of the ranges implied by a
+/// quantity (`> 0`, `>= 0`) by name, the rest as literals.
+fn bound(v: f64) -> TokenStream {
+    if v == f64::MAX {
+        quote!(f64::MAX)
+    } else if v == f64::MIN_POSITIVE {
+        quote!(f64::MIN_POSITIVE)
+    } else {
+        let v = Literal::f64_suffixed(v);
+        quote!(#v)
+    }
+}
+
 pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStream {
     let name = format_ident!("{}", m.name);
     let params_name = format_ident!("{}Params", m.name);
@@ -50,7 +63,7 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
         .iter()
         .map(|p| match p.bounds {
             Some((lo, hi)) => {
-                let (lo, hi) = (Literal::f64_suffixed(lo), Literal::f64_suffixed(hi));
+                let (lo, hi) = (bound(lo), bound(hi));
                 quote!(::std::option::Option::Some((#lo, #hi)))
             }
             None => quote!(::std::option::Option::None),

@@ -249,6 +249,27 @@ fn params(model: &ast::Model) -> syn::Result<Vec<ir::Param>> {
             },
             None => None,
         };
+        let mut bounds_written = decl
+            .bounds
+            .as_ref()
+            .map(|b| b.written.clone())
+            .unwrap_or_default();
+        // Without a declared range, a quantity that cannot be negative
+        // gets its physical one, so a study cannot set a negative mass.
+        let bounds = match (bounds, implied_bounds(s.dim)) {
+            (None, Some((b, written, what))) => {
+                if !(b.0..=b.1).contains(&default) {
+                    errors.push(s.range.error(format!(
+                        "the default of `{name}`, {}, is not {written}, as {what} must be; give another default, or declare the range it may take with `in [low, high]`",
+                        decl.written
+                    )));
+                    continue;
+                }
+                bounds_written = written.to_string();
+                Some(b)
+            }
+            (b, _) => b,
+        };
         params.push(ir::Param {
             name,
             default,
@@ -256,15 +277,29 @@ fn params(model: &ast::Model) -> syn::Result<Vec<ir::Param>> {
             written: decl.written.clone(),
             doc: decl.doc.clone(),
             bounds,
-            bounds_written: decl
-                .bounds
-                .as_ref()
-                .map(|b| b.written.clone())
-                .unwrap_or_default(),
+            bounds_written,
         });
     }
     errors.finish()?;
     Ok(params)
+}
+
+/// The range a parameter without `in [low, high]` has from its dimension:
+/// masses and inertias positive, stiffnesses and damping coefficients not
+/// negative; none for the rest (lengths, forces and moments take either
+/// sign). With the range as `wagon models` shows it.
+fn implied_bounds(dim: Option<Dim>) -> Option<((f64, f64), &'static str, &'static str)> {
+    let positive = (f64::MIN_POSITIVE, f64::MAX);
+    let not_negative = (0.0, f64::MAX);
+    match dim? {
+        d if d == Dim::MASS => Some((positive, "> 0", "a mass")),
+        d if d == Dim::INERTIA => Some((positive, "> 0", "an inertia")),
+        d if d == Dim::STIFFNESS => Some((not_negative, ">= 0", "a stiffness")),
+        d if d == Dim::DAMPING || d == Dim::ROT_DAMPING => {
+            Some((not_negative, ">= 0", "a damping coefficient"))
+        }
+        _ => None,
+    }
 }
 
 /// A parameter's `in [low, high]`: constants of its default's dimension,
