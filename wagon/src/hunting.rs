@@ -183,14 +183,38 @@ pub struct HuntingSummary {
 #[derive(Debug)]
 pub enum HuntingError {
     BadCase(String),
+    /// The settling run before the case failed (nothing recorded yet).
     Solver(SolveError),
+    /// The case's run failed: what it recorded up to the failure.
+    Failed(Box<FailedRun>),
+}
+
+/// A case whose integration stopped: the solver's report (time, step, the
+/// worst states) and the record up to the last accepted step.
+#[derive(Debug)]
+pub struct FailedRun {
+    pub error: SolveError,
+    /// Times from the end of settling [s].
+    pub time: Vec<f64>,
+    pub record: Recorder,
+}
+
+impl FailedRun {
+    /// Time of the last accepted state, from the end of settling [s].
+    pub fn failed_at(&self) -> Option<f64> {
+        match &self.error {
+            SolveError::Stopped(s) => Some(s.t - SETTLING_TIME),
+            SolveError::InvalidInput(_) => None,
+        }
+    }
 }
 
 impl std::fmt::Display for HuntingError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             HuntingError::BadCase(m) => f.write_str(m),
-            HuntingError::Solver(e) => write!(f, "the wagon's simulation failed: {e}"),
+            HuntingError::Solver(e) => write!(f, "the wagon's settling run failed: {e}"),
+            HuntingError::Failed(run) => write!(f, "the wagon's simulation failed: {}", run.error),
         }
     }
 }
@@ -263,13 +287,26 @@ pub fn run_hunting(
     let started = std::time::Instant::now();
     let t1 = SETTLING_TIME + case.duration;
     let options = vehicle.solver_options();
-    let solver = Park::new(options)
-        .integrate_with(vehicle, SETTLING_TIME, t1, &mut y, &mut record, |t, _| {
-            progress(t - SETTLING_TIME)
-        })
-        .map_err(HuntingError::Solver)?;
-    let wall_time_s = started.elapsed().as_secs_f64();
+    let solver = Park::new(options).integrate_with(
+        vehicle,
+        SETTLING_TIME,
+        t1,
+        &mut y,
+        &mut record,
+        |t, _| progress(t - SETTLING_TIME),
+    );
     let time: Vec<f64> = record.times().iter().map(|t| t - SETTLING_TIME).collect();
+    let solver = match solver {
+        Ok(stats) => stats,
+        Err(error) => {
+            return Err(HuntingError::Failed(Box::new(FailedRun {
+                error,
+                time,
+                record,
+            })))
+        }
+    };
+    let wall_time_s = started.elapsed().as_secs_f64();
     let series = |name: &str| {
         record.output(name).ok_or_else(|| {
             HuntingError::BadCase(format!("the model has no output {name} (see vehicle.rs)"))

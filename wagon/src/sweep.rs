@@ -147,6 +147,16 @@ pub struct CaseRecord {
     pub wall_time_s: f64,
 }
 
+/// A case whose integration failed: recorded, so that a resumed sweep does
+/// not run it again (delete its file to retry it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailedCase {
+    pub model: String,
+    pub case: HuntingCase,
+    /// The solver's report: time, step, worst states.
+    pub reason: String,
+}
+
 /// A sweep folder (see the module doc).
 pub struct SweepDir {
     path: PathBuf,
@@ -278,18 +288,64 @@ impl SweepDir {
         write_atomically(&self.case_file(&record.case), &(text + "\n"))
     }
 
-    /// Records of every case of the sweep that has finished, in case order,
-    /// and the cases still missing.
-    pub fn collect(&self) -> Result<(Vec<CaseRecord>, Vec<HuntingCase>), String> {
-        let (mut done, mut missing) = (Vec::new(), Vec::new());
+    /// The file of a failed case, beside where its record would be.
+    pub fn failure_file(&self, case: &HuntingCase) -> PathBuf {
+        self.case_file(case).with_extension("failed.json")
+    }
+
+    /// The record of a case whose integration failed, if there is one.
+    pub fn failed(&self, case: &HuntingCase) -> Result<Option<FailedCase>, String> {
+        let file = self.failure_file(case);
+        let text = match fs::read_to_string(&file) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(io_error(&file, e)),
+        };
+        let failed: FailedCase =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+        if failed.model != self.settings.model || &failed.case != case {
+            return Err(format!(
+                "{} was written for another case or model; delete it to rerun the case",
+                file.display()
+            ));
+        }
+        Ok(Some(failed))
+    }
+
+    /// Stores a failed case (atomically).
+    pub fn store_failure(&self, failed: &FailedCase) -> Result<(), String> {
+        let text = serde_json::to_string_pretty(failed).map_err(|e| e.to_string())?;
+        write_atomically(&self.failure_file(&failed.case), &(text + "\n"))
+    }
+
+    /// Whether a case has been run: finished or failed.
+    pub fn has_run(&self, case: &HuntingCase) -> Result<bool, String> {
+        Ok(self.done(case)?.is_some() || self.failed(case)?.is_some())
+    }
+
+    /// Every case of the sweep in case order: the finished ones' records,
+    /// the failed ones, and the cases not run yet.
+    pub fn collect(&self) -> Result<Collected, String> {
+        let mut all = Collected::default();
         for case in self.settings.cases() {
-            match self.done(&case)? {
-                Some(r) => done.push(r),
-                None => missing.push(case),
+            if let Some(r) = self.done(&case)? {
+                all.finished.push(r);
+            } else if let Some(f) = self.failed(&case)? {
+                all.failed.push(f);
+            } else {
+                all.missing.push(case);
             }
         }
-        Ok((done, missing))
+        Ok(all)
     }
+}
+
+/// A sweep folder's cases by outcome ([`SweepDir::collect`]).
+#[derive(Debug, Default)]
+pub struct Collected {
+    pub finished: Vec<CaseRecord>,
+    pub failed: Vec<FailedCase>,
+    pub missing: Vec<HuntingCase>,
 }
 
 /// The settings that differ, for the refusal message.

@@ -19,7 +19,8 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Four 0.3 s cases, two at a time.
+/// Four 0.3 s cases, one at a time (so that each run gets killed in the
+/// middle of a case, whatever the machine's speed).
 fn sweep_args(out: &Path, extra: &[&str]) -> Vec<String> {
     let mut args: Vec<String> = [
         "sweep",
@@ -30,7 +31,7 @@ fn sweep_args(out: &Path, extra: &[&str]) -> Vec<String> {
         "--duration",
         "0.3s",
         "--jobs",
-        "2",
+        "1",
         "--out",
         out.to_str().unwrap(),
     ]
@@ -70,7 +71,7 @@ fn delays(seed: u64, max: u64) -> impl Iterator<Item = Duration> {
 fn run_with_kills(args: &[String], dir: &Path, seed: u64) -> usize {
     let mut seen: BTreeMap<String, Vec<u8>> = BTreeMap::new();
     let mut kills = 0;
-    let mut delay = delays(seed, 400);
+    let mut delay = delays(seed, 250);
     for _round in 0..20 {
         let before = cases(dir).len();
         let mut child = Command::new(env!("CARGO_BIN_EXE_wagon"))

@@ -168,7 +168,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             })?;
             let settings = SweepDir::read_settings(&dir).map_err(CliError::Failed)?;
             let opened = SweepDir::open(&dir, &settings).map_err(CliError::Failed)?;
-            let (records, _) = opened.collect().map_err(CliError::Failed)?;
+            let records = opened.collect().map_err(CliError::Failed)?.finished;
             model_thresholds.push(ModelThresholds {
                 model: m.clone(),
                 thresholds: thresholds(&settings, &records),

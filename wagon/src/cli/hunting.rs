@@ -244,13 +244,15 @@ impl From<HuntingError> for CliError {
     fn from(e: HuntingError) -> Self {
         match e {
             HuntingError::BadCase(_) => CliError::BadInput(e.to_string()),
-            HuntingError::Solver(_) => CliError::Failed(e.to_string()),
+            HuntingError::Solver(_) | HuntingError::Failed(_) => CliError::Failed(e.to_string()),
         }
     }
 }
 
 #[derive(Serialize)]
 struct Summary<'a> {
+    /// `completed`.
+    status: &'static str,
     model: &'a str,
     /// How the model's programs ran: `compiled`, `jit` or `interpreter`.
     backend: &'static str,
@@ -288,11 +290,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mut progress = Progress::new("hunting", case.duration);
     let result = hunting::run_hunting(wagon.as_mut(), &case, onset, |t| progress.set_time(t));
     progress.finish();
-    let result = result?;
-    write_timeseries(&out, wagon.as_ref(), &result, stride)?;
+    let result = match result {
+        Ok(result) => result,
+        Err(HuntingError::Failed(run)) => {
+            return Err(record_failure(&out, &entry, &case, args.sample, wagon.as_ref(), &run, stride))
+        }
+        Err(e) => return Err(e.into()),
+    };
+    write_timeseries(&out, wagon.as_ref(), &result.time, &result.record, stride)?;
     out.write_json(
         "summary.json",
         &Summary {
+            status: "completed",
             model: entry.name,
             backend: entry.backend(),
             case: &case,
@@ -332,16 +341,121 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The summary of a case whose integration failed.
+#[derive(Serialize)]
+struct FailedSummary<'a> {
+    /// `failed`.
+    status: &'static str,
+    model: &'a str,
+    backend: &'static str,
+    case: &'a HuntingCase,
+    sample_s: f64,
+    /// Why: the solver's report, with the step and the worst states.
+    reason: String,
+    /// Time of the last accepted state, from the end of settling [s].
+    failed_at_s: Option<f64>,
+    /// Number of the step that failed.
+    step: Option<usize>,
+    /// The states that caused the failure, worst first.
+    worst_states: Vec<WorstState>,
+    /// Every output of the model at the last recorded sample (contact
+    /// forces, stick or slip, penetrations), by name.
+    last_outputs: std::collections::BTreeMap<String, f64>,
+    /// Rows of timeseries.csv: everything recorded up to the failure.
+    recorded_rows: usize,
+    parameters: Vec<Parameter>,
+}
+
+#[derive(Serialize)]
+struct WorstState {
+    name: String,
+    value: f64,
+    attempted: Option<f64>,
+    weighted_error: Option<f64>,
+}
+
+/// Writes what a failed case recorded (timeseries.csv to the last sample,
+/// summary.json with `"status": "failed"` and the reason) and returns the
+/// error to report; a write that fails too is added to the message.
+fn record_failure(
+    out: &OutputDir,
+    entry: &VehicleEntry,
+    case: &HuntingCase,
+    sample: f64,
+    wagon: &dyn HuntingVehicle,
+    run: &hunting::FailedRun,
+    stride: usize,
+) -> CliError {
+    let stopped = match &run.error {
+        runtime::solver::SolveError::Stopped(s) => Some(s.as_ref()),
+        runtime::solver::SolveError::InvalidInput(_) => None,
+    };
+    // JSON has no NaN: a non-finite value is written as null.
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let last = run.record.len().checked_sub(1);
+    let last_outputs = last
+        .map(|k| {
+            run.record
+                .output_names()
+                .iter()
+                .filter_map(|n| {
+                    let v = *run.record.output(n)?.get(k)?;
+                    v.is_finite().then(|| (n.clone(), v))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let summary = FailedSummary {
+        status: "failed",
+        model: entry.name,
+        backend: entry.backend(),
+        case,
+        sample_s: sample,
+        reason: run.error.to_string(),
+        failed_at_s: run.failed_at(),
+        step: stopped.map(|s| s.step),
+        worst_states: stopped
+            .map(|s| {
+                s.worst
+                    .iter()
+                    .map(|w| WorstState {
+                        name: w.name.clone(),
+                        value: w.value,
+                        attempted: finite(w.attempted),
+                        weighted_error: finite(w.weighted_error),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        last_outputs,
+        recorded_rows: run.time.len().div_ceil(stride),
+        parameters: parameters(wagon),
+    };
+    let mut message = format!(
+        "the wagon's simulation failed: {}; what was recorded up to the failure is in {} \
+         (timeseries.csv, summary.json with \"status\": \"failed\")",
+        run.error,
+        out.path().display()
+    );
+    let written = write_timeseries(out, wagon, &run.time, &run.record, stride)
+        .and_then(|()| out.write_json("summary.json", &summary).map(|_| ()).map_err(CliError::from))
+        .and_then(|()| report::write(out.path(), "wagon hunting (failed)").map(|_| ()).map_err(CliError::from));
+    if let Err(e) = written {
+        message += &format!("; writing them failed too: {e}");
+    }
+    CliError::Failed(message)
+}
+
 /// timeseries.csv: time, every body coordinate, every output of the model.
 fn write_timeseries(
     out: &OutputDir,
     wagon: &dyn HuntingVehicle,
-    result: &HuntingResult,
+    time: &[f64],
+    rec: &runtime::solver::Recorder,
     stride: usize,
 ) -> Result<(), CliError> {
     let every = |v: &[f64]| -> Vec<f64> { v.iter().step_by(stride).copied().collect() };
-    let rec = &result.record;
-    let mut data: Vec<(String, &str, Vec<f64>)> = vec![("time".into(), "s", every(&result.time))];
+    let mut data: Vec<(String, &str, Vec<f64>)> = vec![("time".into(), "s", every(time))];
     for name in rec.state_names() {
         if let (Some(unit), Some(values)) = (coordinate_unit(name), rec.state_by_name(name)) {
             data.push((name.clone(), unit, every(values)));
@@ -350,7 +464,7 @@ fn write_timeseries(
     // The test stand's outputs are zero off the stand (`wagon bogie-test` reads them).
     for name in rec.output_names().iter().filter(|n| !n.contains(".stand.")) {
         let unit = wagon.output_unit(name).unwrap_or("");
-        data.push((name.clone(), unit, every(result.output(name))));
+        data.push((name.clone(), unit, every(rec.output(name).unwrap_or(&[]))));
     }
     let columns: Vec<Column> = data
         .iter()

@@ -11,7 +11,7 @@ use crate::hunting::{self, HuntingCase};
 use crate::plot::{self, PlotSpec, Series};
 use crate::report;
 use crate::sweep::{
-    bifurcation_csv, parse_range, thresholds, CaseRecord, Shard, SweepDir, SweepSettings, Threshold,
+    bifurcation_csv, parse_range, thresholds, CaseRecord, FailedCase, Shard, SweepDir, SweepSettings, Threshold,
 };
 use crate::units;
 use crate::vehicle::{self, VehicleEntry};
@@ -67,6 +67,9 @@ struct Summary<'a> {
     thresholds: &'a [Threshold],
     cases: usize,
     hunting_cases: usize,
+    /// Cases whose integration failed, with the reason (left out of the
+    /// table and the thresholds).
+    failed_cases: &'a [FailedCase],
     /// Sum of the cases' wall times (not the sweep's: cases run in parallel).
     case_wall_time_s: f64,
 }
@@ -102,7 +105,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let dir = SweepDir::open(&args.out, &settings).map_err(bad)?;
     let mut todo = Vec::new();
     for case in settings.shard_cases(shard) {
-        if dir.done(&case).map_err(CliError::Failed)?.is_none() {
+        if !dir.has_run(&case).map_err(CliError::Failed)? {
             todo.push(case);
         }
     }
@@ -155,8 +158,22 @@ fn run_cases(
                     .apply(entry, wagon.as_mut())
                     .map_err(|e| e.to_string())?;
                 let what = format!("{} m/s, {} mm", case.speed, case.disturbance * 1e3);
-                let result = hunting::run_hunting(wagon.as_mut(), case, onset, |_| {})
-                    .map_err(|e| format!("{what}: {e}"))?;
+                let result = match hunting::run_hunting(wagon.as_mut(), case, onset, |_| {}) {
+                    Ok(result) => result,
+                    // A failed integration is a result of the case: recorded,
+                    // not run again on resumption.
+                    Err(e @ hunting::HuntingError::Failed(_)) => {
+                        dir.store_failure(&FailedCase {
+                            model: dir.settings.model.clone(),
+                            case: case.clone(),
+                            reason: e.to_string(),
+                        })
+                        .map_err(|e| format!("{what}: {e}"))?;
+                        bar.inc(1);
+                        return Ok(());
+                    }
+                    Err(e) => return Err(format!("{what}: {e}")),
+                };
                 dir.store(&CaseRecord {
                     model: dir.settings.model.clone(),
                     case: case.clone(),
@@ -177,15 +194,16 @@ fn run_cases(
 
 /// Writes the tables and plot once every case is in; else says what is left.
 fn finish(dir: &SweepDir, shard: Shard, backend: Option<&'static str>) -> Result<(), CliError> {
-    let (records, missing) = dir.collect().map_err(CliError::Failed)?;
+    let collected = dir.collect().map_err(CliError::Failed)?;
+    let (records, failed, missing) = (collected.finished, collected.failed, collected.missing);
     if !missing.is_empty() {
         println!(
             "shard {}/{} done; {} of {} cases of the sweep in {}; join the shards' folders \
              with `wagon sweep --merge DIR... --out DIR`",
             shard.index,
             shard.count,
-            records.len(),
-            records.len() + missing.len(),
+            records.len() + failed.len(),
+            records.len() + failed.len() + missing.len(),
             dir.path().display()
         );
         return Ok(());
@@ -205,6 +223,7 @@ fn finish(dir: &SweepDir, shard: Shard, backend: Option<&'static str>) -> Result
             thresholds: &thresholds,
             cases: records.len(),
             hunting_cases: records.iter().filter(|r| r.analysis.hunting).count(),
+            failed_cases: &failed,
             case_wall_time_s: records.iter().map(|r| r.wall_time_s).sum(),
         },
     )?;
@@ -221,6 +240,26 @@ fn finish(dir: &SweepDir, shard: Shard, backend: Option<&'static str>) -> Result
         );
     }
     println!("results and report.html in {}", out.path().display());
+    if !failed.is_empty() {
+        let list: Vec<String> = failed
+            .iter()
+            .map(|f| {
+                format!(
+                    "{} m/s {} mm ({}): {}",
+                    f.case.speed,
+                    f.case.disturbance * 1e3,
+                    dir.failure_file(&f.case).display(),
+                    f.reason
+                )
+            })
+            .collect();
+        return Err(CliError::Failed(format!(
+            "{} case(s) failed, recorded in summary.json and left out of the table (delete a \
+             case's .failed.json to run it again): {}",
+            failed.len(),
+            list.join("; ")
+        )));
+    }
     Ok(())
 }
 
@@ -277,19 +316,23 @@ fn merge(args: &Args) -> Result<(), CliError> {
     let target = SweepDir::open(&args.out, &settings).map_err(bad)?;
     let mut missing = Vec::new();
     for case in settings.cases() {
-        if target.done(&case).map_err(CliError::Failed)?.is_some() {
+        if target.has_run(&case).map_err(CliError::Failed)? {
             continue;
         }
-        let mut found = None;
+        let mut found = false;
         for shard in &shards {
             if let Some(r) = shard.done(&case).map_err(CliError::Failed)? {
-                found = Some(r);
-                break;
+                target.store(&r).map_err(CliError::Failed)?;
+            } else if let Some(f) = shard.failed(&case).map_err(CliError::Failed)? {
+                target.store_failure(&f).map_err(CliError::Failed)?;
+            } else {
+                continue;
             }
+            found = true;
+            break;
         }
-        match found {
-            Some(r) => target.store(&r).map_err(CliError::Failed)?,
-            None => missing.push(format!("{} m/s {} mm", case.speed, case.disturbance * 1e3)),
+        if !found {
+            missing.push(format!("{} m/s {} mm", case.speed, case.disturbance * 1e3));
         }
     }
     if !missing.is_empty() {
