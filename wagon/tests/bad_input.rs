@@ -146,6 +146,34 @@ const TABLE: &[(&[&str], &str)] = &[
     ),
     (&["bogie-test", "warp", "--model", "tank"], "--model"),
     (&["bogie-test", "twist"], "<TEST>"),
+    (&["modes", "--speed", "5"], "--speed"),
+    (&["modes", "--speed", "NaNm/s"], "--speed"),
+    (&["modes", "--max-frequency", "0Hz"], "--max-frequency"),
+    (&["modes", "--load", "-5t"], "--load"),
+    (&["modes", "--model", "tank"], "--model"),
+    (&["modes", "--params", "no/such/file.toml"], "--params"),
+    (
+        &["modes", "--set", "car_body_mass=-1kg"],
+        "--set car_body_mass=-1kg",
+    ),
+    (&["stability", "--speeds", "5..1:1"], "--speeds"),
+    (&["stability", "--speeds", ""], "--speeds"),
+    (&["stability", "--branches", "0"], "--branches"),
+    (&["stability", "--neutral-band", "-1"], "--neutral-band"),
+    (&["stability", "--neutral-band", "NaN"], "--neutral-band"),
+    (&["stability", "--max-frequency", "infHz"], "--max-frequency"),
+    (&["stability", "--model", "."], "--model"),
+    (&["critical-speed", "--threshold", "-1mm"], "--threshold"),
+    (&["critical-speed", "--cycle-time", "0s"], "--cycle-time"),
+    (&["critical-speed", "--disturbance", "5"], "--disturbance"),
+    (&["compare", "--models", ""], "--models"),
+    (
+        &["compare", "--models", "empty,loaded", "--speed", "1e9m/s"],
+        "--speed",
+    ),
+    (&["hunting", "--backend", "quantum"], "--backend"),
+    (&["hunting", "--model", "no/such/file.model"], "--model"),
+    (&["figures", "--quick", "--docs", "no/such/docs"], "--docs"),
 ];
 
 /// Runs `args` with `--out out` and checks that it is refused naming `flag`.
@@ -182,6 +210,10 @@ fn an_unwritable_results_folder_is_refused_naming_out() {
             "--duration",
             "0.2s",
         ][..],
+        &["rig-study"][..],
+        &["profiles"][..],
+        &["modes"][..],
+        &["figures", "--quick", "--docs", concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"), "--check"][..],
     ] {
         assert_refused_with_out(args, out.to_str().unwrap(), "--out");
     }

@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, value_parser = units::time, default_value = "1s")]
     pub window: f64,
     /// Amplitude below which the oscillation has died out.
-    #[arg(long, value_parser = units::length, default_value = "3mm")]
+    #[arg(long, allow_hyphen_values = true, value_parser = units::length, default_value = "3mm")]
     pub threshold: f64,
     /// Lowest speed of the ramp.
     #[arg(long, value_parser = units::speed, default_value = "10m/s")]

@@ -47,7 +47,7 @@ pub struct WagonArgs {
     pub backend: Option<vehicle::Backend>,
     /// Cargo in the car body, added to the model's car body mass; the wedge
     /// and nest preloads follow the static deflection (e.g. `58t`).
-    #[arg(long, value_parser = units::mass, default_value = "0t")]
+    #[arg(long, allow_hyphen_values = true, value_parser = units::mass, default_value = "0t")]
     pub load: f64,
     /// The friction points: stuck on their stick law, or their forces held.
     #[arg(long, value_enum, default_value = "stuck")]

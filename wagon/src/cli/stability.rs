@@ -30,7 +30,7 @@ pub struct Args {
     /// Modes whose damping ratio stays above minus this over the scan are
     /// neutral (a rolling or floating coordinate that rounding tips either
     /// way), not the critical mode; they are listed in summary.json.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1e-3)]
     pub neutral_band: f64,
     #[command(flatten)]
     pub wagon: WagonArgs,
@@ -92,6 +92,11 @@ struct Summary<'a> {
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if args.branches == 0 {
+        return Err(CliError::BadInput(
+            "--branches must be at least 1 (the least damped branches to follow)".into(),
+        ));
+    }
     if !(args.neutral_band >= 0.0 && args.neutral_band < 1.0) {
         return Err(CliError::BadInput(format!(
             "--neutral-band must be a damping ratio from 0 to 1, got {}",
@@ -183,7 +188,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         })
         .collect();
     branches.sort_by(|a, b| a.least_damping_ratio.total_cmp(&b.least_damping_ratio));
-    branches.truncate(args.branches.max(1));
+    branches.truncate(args.branches);
 
     // Root locus: every oscillatory mode in range, coloured by speed.
     let (mut re, mut im, mut v) = (Vec::new(), Vec::new(), Vec::new());
