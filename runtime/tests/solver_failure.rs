@@ -301,3 +301,28 @@ fn observer_sees_every_accepted_step_and_stats_serialize() {
         assert!(json.contains(&format!("\"{key}\"")), "{json}");
     }
 }
+
+/// An observer that says stop ends the run after that step: the reason is
+/// `Interrupted`, no state is blamed, and `y` and the record hold the last
+/// accepted state, which is the exact solution there (`cos t`).
+#[test]
+fn an_observer_can_stop_the_run_keeping_the_last_state() {
+    let mut sys = Linear::oscillator(1.0, 0.0, 1.0);
+    let mut y = sys.y0.clone();
+    let mut rec = Recorder::every_step();
+    let opts = ParkOptions {
+        fixed_step: Some(1e-3),
+        ..ParkOptions::default()
+    };
+    let err = Park::new(opts)
+        .integrate_until(&mut sys, 0.0, 10.0, &mut y, &mut rec, |t, _| t < 0.5)
+        .unwrap_err();
+    assert!(err.to_string().contains("interrupted"), "{err}");
+    let s = stopped(err);
+    assert_eq!(s.reason, StopReason::Interrupted);
+    assert!(s.worst.is_empty());
+    assert!((0.5..0.5 + 1.1e-3).contains(&s.t), "{}", s.t);
+    assert_eq!(*rec.times().last().unwrap(), s.t);
+    assert_eq!(rec.state_at(rec.len() - 1), y);
+    assert!((y[0] - s.t.cos()).abs() < 1e-5, "{} against {}", y[0], s.t.cos());
+}

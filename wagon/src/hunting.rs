@@ -5,7 +5,7 @@
 use crate::flange::FlangeOnset;
 use crate::motions::{motion_amplitudes, MotionAmplitude};
 use crate::vehicle::{HuntingVehicle, LEAD_LATERAL, LEAD_LATERAL_VELOCITY};
-use runtime::solver::{Park, Recorder, SolveError, SolveStats};
+use runtime::solver::{Park, Recorder, SolveError, SolveStats, StopReason};
 use serde::{Deserialize, Serialize};
 
 /// One hunting run (reference-wagon.md section 6): straight track at `speed`, one
@@ -200,6 +200,11 @@ pub struct FailedRun {
 }
 
 impl FailedRun {
+    /// Whether the run was stopped by Ctrl-C rather than by a failure.
+    pub fn interrupted(&self) -> bool {
+        matches!(&self.error, SolveError::Stopped(s) if s.reason == StopReason::Interrupted)
+    }
+
     /// Time of the last accepted state, from the end of settling [s].
     pub fn failed_at(&self) -> Option<f64> {
         match &self.error {
@@ -214,6 +219,9 @@ impl std::fmt::Display for HuntingError {
         match self {
             HuntingError::BadCase(m) => f.write_str(m),
             HuntingError::Solver(e) => write!(f, "the wagon's settling run failed: {e}"),
+            HuntingError::Failed(run) if run.interrupted() => {
+                write!(f, "the wagon's simulation was interrupted: {}", run.error)
+            }
             HuntingError::Failed(run) => write!(f, "the wagon's simulation failed: {}", run.error),
         }
     }
@@ -287,13 +295,17 @@ pub fn run_hunting(
     let started = std::time::Instant::now();
     let t1 = SETTLING_TIME + case.duration;
     let options = vehicle.solver_options();
-    let solver = Park::new(options).integrate_with(
+    // Ctrl-C stops the run after the current step (`crate::interrupt`).
+    let solver = Park::new(options).integrate_until(
         vehicle,
         SETTLING_TIME,
         t1,
         &mut y,
         &mut record,
-        |t, _| progress(t - SETTLING_TIME),
+        |t, _| {
+            progress(t - SETTLING_TIME);
+            !crate::interrupt::requested()
+        },
     );
     let time: Vec<f64> = record.times().iter().map(|t| t - SETTLING_TIME).collect();
     let solver = match solver {

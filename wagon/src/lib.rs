@@ -8,6 +8,7 @@ pub mod cli;
 pub mod critical;
 pub mod flange;
 pub mod hunting;
+pub mod interrupt;
 pub mod linear;
 pub mod model_file;
 pub mod motions;

@@ -61,7 +61,7 @@ fn a_failed_run_keeps_its_record_and_says_where_it_stopped() {
     let e = stderr(&run);
     assert_eq!(run.status.code(), Some(1), "{e}");
     assert!(e.contains("integration stopped at t = ") && e.contains("step"), "{e}");
-    assert!(e.contains("what was recorded up to the failure is in"), "{e}");
+    assert!(e.contains("what was recorded up to then is in"), "{e}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "failed");
     let at = summary["failed_at_s"].as_f64().unwrap();

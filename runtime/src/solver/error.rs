@@ -41,6 +41,8 @@ pub enum StopReason {
     NonFinite,
     /// `ParkOptions::max_steps` accepted steps did not reach the end.
     TooManySteps,
+    /// The observer asked to stop ([`super::Park::integrate_until`]).
+    Interrupted,
 }
 
 /// One state named in an error.
@@ -69,6 +71,7 @@ impl fmt::Display for StopReason {
             }
             StopReason::NonFinite => "the state or its derivative became NaN or infinite",
             StopReason::TooManySteps => "max_steps accepted steps did not reach the end (raise ParkOptions::max_steps)",
+            StopReason::Interrupted => "interrupted (the run was asked to stop)",
         })
     }
 }

@@ -92,6 +92,24 @@ impl Park {
         rec: &mut Recorder,
         mut observer: impl FnMut(f64, &[f64]),
     ) -> Result<SolveStats, SolveError> {
+        self.integrate_until(sys, t0, t1, y, rec, |t, y| {
+            observer(t, y);
+            true
+        })
+    }
+
+    /// As [`Park::integrate_with`], the observer saying whether to go on:
+    /// `false` stops the run after that step with [`StopReason::Interrupted`]
+    /// (a user's Ctrl-C), `y` and the record holding the last accepted state.
+    pub fn integrate_until<S: System + ?Sized>(
+        &self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        rec: &mut Recorder,
+        mut observer: impl FnMut(f64, &[f64]) -> bool,
+    ) -> Result<SolveStats, SolveError> {
         let n = sys.n_states();
         self.opts.validate(n).map_err(SolveError::InvalidInput)?;
         if y.len() != n {
@@ -243,7 +261,7 @@ impl<'o> Run<'o> {
         sys: &mut S,
         t1: f64,
         rec: &mut Recorder,
-        observer: &mut impl FnMut(f64, &[f64]),
+        observer: &mut impl FnMut(f64, &[f64]) -> bool,
     ) -> Result<(), StopReason> {
         let t0 = self.hist_t[0];
         sys.rhs(t0, &self.hist_y[0], &mut self.f0);
@@ -355,7 +373,9 @@ impl<'o> Run<'o> {
             }
             self.jac_fresh = false;
             self.accept(sys, t_new, rec);
-            observer(t_new, &self.hist_y[0]);
+            if !observer(t_new, &self.hist_y[0]) {
+                return Err(StopReason::Interrupted);
+            }
             if self.opts.fixed_step.is_none() {
                 let mut ratio = (SAFETY * err.max(1e-10).powf(-exponent)).min(MAX_STEP_RATIO);
                 if rejected_in_a_row > 0 {
@@ -553,8 +573,10 @@ impl<'o> Run<'o> {
     }
 
     fn stopped<S: System + ?Sized>(&self, sys: &S, reason: StopReason) -> SolveError {
+        // An interrupted run has no state to blame.
+        let interrupted = reason == StopReason::Interrupted;
         let mut order: Vec<usize> = (0..self.n)
-            .filter(|&i| self.blame[i] > 0.0 || self.blame[i].is_nan())
+            .filter(|&i| !interrupted && (self.blame[i] > 0.0 || self.blame[i].is_nan()))
             .collect();
         order.sort_by(|&a, &b| {
             let key = |i: usize| {

@@ -287,6 +287,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     args.parameters.apply(&entry, wagon.as_mut())?;
     check_speeds(wagon.as_mut(), "--speed", &[case.speed])?;
     let out = OutputDir::create(&args.out)?;
+    crate::interrupt::install();
     let mut progress = Progress::new("hunting", case.duration);
     let result = hunting::run_hunting(wagon.as_mut(), &case, onset, |t| progress.set_time(t));
     progress.finish();
@@ -344,7 +345,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// The summary of a case whose integration failed.
 #[derive(Serialize)]
 struct FailedSummary<'a> {
-    /// `failed`.
+    /// `failed`, or `interrupted` (Ctrl-C).
     status: &'static str,
     model: &'a str,
     backend: &'static str,
@@ -405,8 +406,9 @@ fn record_failure(
                 .collect()
         })
         .unwrap_or_default();
+    let interrupted = run.interrupted();
     let summary = FailedSummary {
-        status: "failed",
+        status: if interrupted { "interrupted" } else { "failed" },
         model: entry.name,
         backend: entry.backend(),
         case,
@@ -432,18 +434,28 @@ fn record_failure(
         parameters: parameters(wagon),
     };
     let mut message = format!(
-        "the wagon's simulation failed: {}; what was recorded up to the failure is in {} \
-         (timeseries.csv, summary.json with \"status\": \"failed\")",
+        "the wagon's simulation {}: {}; what was recorded up to then is in {} \
+         (timeseries.csv, summary.json with \"status\": \"{}\")",
+        if interrupted { "was interrupted" } else { "failed" },
         run.error,
-        out.path().display()
+        out.path().display(),
+        summary.status
     );
     let written = write_timeseries(out, wagon, &run.time, &run.record, stride)
         .and_then(|()| out.write_json("summary.json", &summary).map(|_| ()).map_err(CliError::from))
-        .and_then(|()| report::write(out.path(), "wagon hunting (failed)").map(|_| ()).map_err(CliError::from));
+        .and_then(|()| {
+            report::write(out.path(), &format!("wagon hunting ({})", summary.status))
+                .map(|_| ())
+                .map_err(CliError::from)
+        });
     if let Err(e) = written {
         message += &format!("; writing them failed too: {e}");
     }
-    CliError::Failed(message)
+    if interrupted {
+        CliError::Interrupted(message)
+    } else {
+        CliError::Failed(message)
+    }
 }
 
 /// timeseries.csv: time, every body coordinate, every output of the model.

@@ -28,6 +28,8 @@ pub enum CliError {
     BadInput(String),
     /// The run itself failed (I/O, solver).
     Failed(String),
+    /// Ctrl-C stopped the run; what it had computed is kept.
+    Interrupted(String),
 }
 
 impl CliError {
@@ -35,6 +37,7 @@ impl CliError {
         match self {
             CliError::BadInput(_) => 2,
             CliError::Failed(_) => 1,
+            CliError::Interrupted(_) => crate::interrupt::EXIT_STATUS,
         }
     }
 }
@@ -42,7 +45,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::BadInput(m) | CliError::Failed(m) => f.write_str(m),
+            CliError::BadInput(m) | CliError::Failed(m) | CliError::Interrupted(m) => f.write_str(m),
         }
     }
 }

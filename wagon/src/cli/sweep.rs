@@ -111,7 +111,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let onset = flange::standard_onset().map_err(CliError::Failed)?;
     let started = std::time::Instant::now();
+    crate::interrupt::install();
     let failures = run_cases(&dir, &entry, &todo, jobs, onset)?;
+    if crate::interrupt::requested() {
+        let c = dir.collect().map_err(CliError::Failed)?;
+        return Err(CliError::Interrupted(format!(
+            "interrupted: {} of {} cases of the sweep are finished and kept in {}; run the \
+             same command to go on",
+            c.finished.len() + c.failed.len(),
+            c.finished.len() + c.failed.len() + c.missing.len(),
+            dir.path().display()
+        )));
+    }
     eprintln!(
         "ran {} case(s) on {jobs} thread(s) in {:.1} s wall",
         todo.len() - failures.len(),
@@ -153,6 +164,9 @@ fn run_cases(
     let outcomes: Vec<Result<(), String>> = pool.install(|| {
         todo.par_iter()
             .map(|case| {
+                if crate::interrupt::requested() {
+                    return Err("not started: interrupted".to_string());
+                }
                 let mut wagon = entry.build()?;
                 parameters
                     .apply(entry, wagon.as_mut())
@@ -162,6 +176,10 @@ fn run_cases(
                     Ok(result) => result,
                     // A failed integration is a result of the case: recorded,
                     // not run again on resumption.
+                    // Interrupted: not a result, run again on resumption.
+                    Err(hunting::HuntingError::Failed(run)) if run.interrupted() => {
+                        return Err(format!("{what}: interrupted"));
+                    }
                     Err(e @ hunting::HuntingError::Failed(_)) => {
                         dir.store_failure(&FailedCase {
                             model: dir.settings.model.clone(),

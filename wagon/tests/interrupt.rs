@@ -1,0 +1,105 @@
+//! Ctrl-C (SIGINT) stops a long run cleanly and keeps what it computed:
+//! `wagon hunting` writes its record up to the last step with
+//! `"status": "interrupted"` and exits 130; `wagon sweep` keeps its
+//! finished cases, exits 130, and the same command goes on from there.
+
+mod common;
+use common::{read_json, stderr};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wagon_interrupt_{}_{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    dir
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_wagon"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the wagon binary runs")
+}
+
+fn interrupt(child: &Child) {
+    // SAFETY: kill(2) with the pid of our own child.
+    let r = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    assert_eq!(r, 0);
+}
+
+/// Waits until `ready()` holds, or panics after a minute.
+fn wait_for(ready: impl Fn() -> bool) {
+    let start = Instant::now();
+    while !ready() {
+        assert!(start.elapsed() < Duration::from_secs(60), "timed out");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
+    let out = scratch("hunting");
+    let child = spawn(&["hunting", "--duration", "60s", "--out", out.to_str().unwrap()]);
+    // The results folder exists once the run has started; then let it run.
+    wait_for(|| out.exists());
+    std::thread::sleep(Duration::from_millis(1500));
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("interrupted"), "{e}");
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    let at = summary["failed_at_s"].as_f64().unwrap();
+    assert!(at > 0.0 && at < 60.0, "{at}");
+    assert!(summary["worst_states"].as_array().unwrap().is_empty());
+    let csv = fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let last: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert!(last <= at && last > at - 0.01, "{last} {at}");
+    let _ = fs::remove_dir_all(&out);
+}
+
+fn case_count(dir: &Path) -> usize {
+    fs::read_dir(dir.join("cases")).map_or(0, |d| {
+        d.flatten()
+            .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+            .count()
+    })
+}
+
+#[test]
+fn ctrl_c_stops_a_sweep_keeping_its_finished_cases_and_it_goes_on() {
+    let out = scratch("sweep");
+    let args = [
+        "sweep",
+        "--speeds",
+        "22..23:1",
+        "--disturbances",
+        "4..5:1",
+        "--duration",
+        "0.3s",
+        "--jobs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let child = spawn(&args);
+    wait_for(|| case_count(&out) >= 1);
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("run the same command to go on"), "{e}");
+    let kept = case_count(&out);
+    assert!((1..4).contains(&kept), "{kept} cases kept");
+    assert!(!out.join("bifurcation.csv").exists());
+    let again = Command::new(env!("CARGO_BIN_EXE_wagon")).args(args).output().unwrap();
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert!(stderr(&again).contains(&format!("ran {} case(s)", 4 - kept)), "{}", stderr(&again));
+    assert_eq!(case_count(&out), 4);
+    let _ = fs::remove_dir_all(&out);
+}
