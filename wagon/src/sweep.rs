@@ -260,26 +260,38 @@ impl SweepDir {
         ))
     }
 
-    /// The record of a finished case, if its file exists. A file for other
-    /// settings is an error (the folder was tampered with).
-    pub fn done(&self, case: &HuntingCase) -> Result<Option<CaseRecord>, String> {
-        let file = self.case_file(case);
-        let text = match fs::read_to_string(&file) {
+    /// The JSON file of `case` at `file`, if it exists, read as `T` whose
+    /// model and case are `of(&T)`. A file for another case or model is an
+    /// error (the folder was tampered with).
+    fn read_case<T: serde::de::DeserializeOwned>(
+        &self,
+        file: &Path,
+        case: &HuntingCase,
+        of: impl Fn(&T) -> (&str, &HuntingCase),
+    ) -> Result<Option<T>, String> {
+        let text = match fs::read_to_string(file) {
             Ok(text) => text,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => return Err(io_error(&file, e)),
+            Err(e) => return Err(io_error(file, e)),
         };
-        let record: CaseRecord =
+        let value: T =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-        if record.model != self.settings.model || &record.case != case {
+        let (model, written_for) = of(&value);
+        if model != self.settings.model || written_for != case {
             return Err(format!(
-                "{} was written for another case or model ({} {:?}); delete it to rerun the case",
-                file.display(),
-                record.model,
-                record.case
+                "{} was written for another case or model ({model} {written_for:?}); delete it \
+                 to rerun the case",
+                file.display()
             ));
         }
-        Ok(Some(record))
+        Ok(Some(value))
+    }
+
+    /// The record of a finished case, if its file exists.
+    pub fn done(&self, case: &HuntingCase) -> Result<Option<CaseRecord>, String> {
+        self.read_case(&self.case_file(case), case, |r: &CaseRecord| {
+            (&r.model, &r.case)
+        })
     }
 
     /// Stores a finished case (atomically).
@@ -295,21 +307,9 @@ impl SweepDir {
 
     /// The record of a case whose integration failed, if there is one.
     pub fn failed(&self, case: &HuntingCase) -> Result<Option<FailedCase>, String> {
-        let file = self.failure_file(case);
-        let text = match fs::read_to_string(&file) {
-            Ok(text) => text,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => return Err(io_error(&file, e)),
-        };
-        let failed: FailedCase =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-        if failed.model != self.settings.model || &failed.case != case {
-            return Err(format!(
-                "{} was written for another case or model; delete it to rerun the case",
-                file.display()
-            ));
-        }
-        Ok(Some(failed))
+        self.read_case(&self.failure_file(case), case, |f: &FailedCase| {
+            (&f.model, &f.case)
+        })
     }
 
     /// Stores a failed case (atomically).
