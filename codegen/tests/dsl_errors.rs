@@ -372,12 +372,19 @@ fn a_parameter_range_is_kept_in_si() {
     let kc = &model.params[model.param_index("kc").unwrap()];
     assert_eq!(kc.bounds, Some((0.0, f64::MAX)));
     assert_eq!(kc.bounds_written, ">= 0");
-    let tokens: proc_macro2::TokenStream = edit("zeta: 0.1 }", "zeta: 0.1, offset: -2 mm, cargo: 5 kg }")
-        .parse()
-        .expect("tokens");
+    let tokens: proc_macro2::TokenStream =
+        edit("zeta: 0.1 }", "zeta: 0.1, offset: -2 mm, cargo: 5 kg }")
+            .parse()
+            .expect("tokens");
     let model = parse_model(tokens).expect("parses");
-    assert_eq!(model.params[model.param_index("offset").unwrap()].bounds, None);
-    assert_eq!(model.params[model.param_index("cargo").unwrap()].bounds_written, "> 0");
+    assert_eq!(
+        model.params[model.param_index("offset").unwrap()].bounds,
+        None
+    );
+    assert_eq!(
+        model.params[model.param_index("cargo").unwrap()].bounds_written,
+        "> 0"
+    );
 }
 case!(
     a_mass_parameter_cannot_default_to_zero_without_a_range,

@@ -199,7 +199,11 @@ fn compile_edited(edits: &[Edit]) {
             let line = e.span().start().line;
             assert!(line <= lines, "error at line {line} of {lines}: {e}");
             assert!(!e.to_string().is_empty());
-            if e.to_string().contains("does not lex") { 0 } else { 1 }
+            if e.to_string().contains("does not lex") {
+                0
+            } else {
+                1
+            }
         }
         Ok(parsed) => match mechanics::compile(&parsed.model) {
             Err(e) => {
@@ -229,7 +233,10 @@ fn edited_models_never_panic_and_reach_every_stage() {
         compile_edited(&edits);
     });
     let counts: Vec<usize> = OUTCOMES.iter().map(|c| c.load(Ordering::Relaxed)).collect();
-    eprintln!("edits: {} not lexed, {} parse errors, {} mechanics errors, {} compiled", counts[0], counts[1], counts[2], counts[3]);
+    eprintln!(
+        "edits: {} not lexed, {} parse errors, {} mechanics errors, {} compiled",
+        counts[0], counts[1], counts[2], counts[3]
+    );
     // Edits reach the parser and get through to the emitted code (about
     // 1.5 % of them; a mechanics error is rarer still).
     assert!(counts[1] > 0 && counts[3] > 0, "{counts:?}");
@@ -237,6 +244,9 @@ fn edited_models_never_panic_and_reach_every_stage() {
 
 #[test]
 fn the_unedited_model_compiles() {
-    let parsed = parse_text(&file_text(&words()), "Rig", std::path::Path::new(".")).expect("parses");
-    if let Err(e) = mechanics::compile(&parsed.model) { panic!("{e}") }
+    let parsed =
+        parse_text(&file_text(&words()), "Rig", std::path::Path::new(".")).expect("parses");
+    if let Err(e) = mechanics::compile(&parsed.model) {
+        panic!("{e}")
+    }
 }

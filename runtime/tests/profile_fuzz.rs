@@ -52,7 +52,9 @@ enum Damage {
     InsertLine(usize, String),
 }
 
-const NUMBERS: &[&str] = &["NaN", "inf", "-inf", "1e308", "-1e308", "", "1e-308", "0", "x", "1,5", "--1"];
+const NUMBERS: &[&str] = &[
+    "NaN", "inf", "-inf", "1e308", "-1e308", "", "1e-308", "0", "x", "1,5", "--1",
+];
 
 fn damage() -> impl Strategy<Value = Damage> {
     prop_oneof![
@@ -107,7 +109,9 @@ fn read_both(name: &str, text: &str, format: ProfileFormat) {
     match parse_wheel(name, text, format) {
         Err(e) => assert!(e.to_string().contains(name), "{e}"),
         Ok(wheel) => {
-            if let Err(e) = WheelRailElement::new(&wheel, &uic60(), layout, ContactParameters::default()) {
+            if let Err(e) =
+                WheelRailElement::new(&wheel, &uic60(), layout, ContactParameters::default())
+            {
                 assert!(!e.to_string().is_empty());
             }
         }
@@ -115,7 +119,9 @@ fn read_both(name: &str, text: &str, format: ProfileFormat) {
     match parse_rail(name, text, format) {
         Err(e) => assert!(e.to_string().contains(name), "{e}"),
         Ok(rail) => {
-            if let Err(e) = WheelRailElement::new(&s1002(), &rail, layout, ContactParameters::default()) {
+            if let Err(e) =
+                WheelRailElement::new(&s1002(), &rail, layout, ContactParameters::default())
+            {
                 assert!(!e.to_string().is_empty());
             }
         }

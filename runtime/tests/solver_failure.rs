@@ -324,5 +324,10 @@ fn an_observer_can_stop_the_run_keeping_the_last_state() {
     assert!((0.5..0.5 + 1.1e-3).contains(&s.t), "{}", s.t);
     assert_eq!(*rec.times().last().unwrap(), s.t);
     assert_eq!(rec.state_at(rec.len() - 1), y);
-    assert!((y[0] - s.t.cos()).abs() < 1e-5, "{} against {}", y[0], s.t.cos());
+    assert!(
+        (y[0] - s.t.cos()).abs() < 1e-5,
+        "{} against {}",
+        y[0],
+        s.t.cos()
+    );
 }

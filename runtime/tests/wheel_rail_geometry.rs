@@ -241,7 +241,11 @@ fn flat_or_non_restoring_delta_r_has_zero_klingel_conicity() {
 /// strict table refuses the same range.
 #[test]
 fn a_table_ends_where_the_wheel_leaves_the_rail() {
-    let data = |name: &str| Path::new(env!("CARGO_MANIFEST_DIR")).join("data/en15302").join(name);
+    let data = |name: &str| {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/en15302")
+            .join(name)
+    };
     let wheel = runtime::wheel_rail::read_wheel(&data("RUIC519I.dat")).unwrap();
     let rail = runtime::wheel_rail::read_rail(&data("SUIC519A.dat")).unwrap();
     let layout = TrackLayout {

@@ -17,7 +17,7 @@ use crate::hunting::{
     SETTLING_TIME,
 };
 use crate::vehicle::{HuntingVehicle, LEAD_LATERAL};
-use runtime::solver::{Park, Recorder};
+use runtime::solver::{Park, Recorder, SolveError, StopReason};
 use serde::Serialize;
 
 /// The method's settings.
@@ -115,6 +115,8 @@ pub struct Ramp {
     pub critical_speed_m_per_s: Option<f64>,
     pub steps: usize,
     pub wall_time_s: f64,
+    /// Ctrl-C stopped the ramp (`crate::interrupt`): it holds what was run.
+    pub interrupted: bool,
 }
 
 /// Runs the ramp; `progress(speed)` after every segment.
@@ -138,6 +140,7 @@ pub fn ramp_down(
         critical_speed_m_per_s: None,
         steps: 0,
         wall_time_s: 0.0,
+        interrupted: false,
     };
     let park = Park::new(vehicle.solver_options());
     let segment = |vehicle: &mut dyn HuntingVehicle,
@@ -148,9 +151,16 @@ pub fn ramp_down(
                    speed: f64|
      -> Result<(), HuntingError> {
         let mut rec = Recorder::every(RECORD_INTERVAL);
-        let stats = park
-            .integrate(vehicle, t0, t1, y, &mut rec)
-            .map_err(HuntingError::Solver)?;
+        let stats = match park.integrate_until(vehicle, t0, t1, y, &mut rec, |_, _| {
+            !crate::interrupt::requested()
+        }) {
+            Ok(stats) => stats,
+            Err(SolveError::Stopped(s)) if s.reason == StopReason::Interrupted => {
+                ramp.interrupted = true;
+                s.stats
+            }
+            Err(e) => return Err(HuntingError::Solver(e)),
+        };
         ramp.steps += stats.steps;
         let lateral = rec.output(LEAD_LATERAL).ok_or_else(|| {
             HuntingError::BadCase(format!("the model has no output {LEAD_LATERAL}"))
@@ -173,6 +183,10 @@ pub fn ramp_down(
         t_cycle,
         settings.start_speed_m_per_s,
     )?;
+    if ramp.interrupted {
+        ramp.wall_time_s = started.elapsed().as_secs_f64();
+        return Ok(ramp);
+    }
     let window = |ramp: &Ramp| {
         let end = ramp.time.last().copied().unwrap_or(0.0);
         let from = ramp.time.partition_point(|&s| s < end - settings.window_s);
@@ -207,6 +221,9 @@ pub fn ramp_down(
         let (t0, t1) = (t_cycle + (k - 1) as f64 * dt, t_cycle + k as f64 * dt);
         segment(vehicle, &mut ramp, &mut y, t0, t1, speed)?;
         progress(speed);
+        if ramp.interrupted {
+            break;
+        }
         if t1 >= next_window - 1e-9 {
             next_window += settings.window_s;
             ramp.points.push(window(&ramp));

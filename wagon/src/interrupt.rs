@@ -1,5 +1,5 @@
-//! Ctrl-C (SIGINT) on a run that honours it (`wagon hunting`, `wagon
-//! sweep`): the first asks the run to stop after its current step and keep
+//! Ctrl-C (SIGINT) on a run that honours it (`wagon hunting`, `sweep`,
+//! `critical-speed`): the first asks the run to stop after its current step and keep
 //! what it has computed; a second ends the program at once. Commands that
 //! do not install it keep the default (end at once; they write their
 //! results only at the end, so nothing half-written is left).

@@ -168,16 +168,15 @@ fn lines_both(path: &Path, spec: &PlotSpec, from_zero: bool) -> Result<(), PlotE
         .series
         .iter()
         .zip(&thinned)
-        .map(|(s, (x, y))| Series {
-            name: s.name,
-            x,
-            y,
-        })
+        .map(|(s, (x, y))| Series { name: s.name, x, y })
         .collect();
     let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
     draw_lines(
         &root,
-        &PlotSpec { series: &series, ..*spec },
+        &PlotSpec {
+            series: &series,
+            ..*spec
+        },
         &svg.display().to_string(),
         from_zero,
     )
@@ -204,13 +203,19 @@ fn thinned(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
     for r in 0..runs {
         let (a, b) = (r * n / runs, ((r + 1) * n / runs).max(r * n / runs + 1));
         let run = a..b.min(n);
-        let lo = run.clone().min_by(|&i, &j| y[i].total_cmp(&y[j])).unwrap_or(a);
+        let lo = run
+            .clone()
+            .min_by(|&i, &j| y[i].total_cmp(&y[j]))
+            .unwrap_or(a);
         let hi = run.max_by(|&i, &j| y[i].total_cmp(&y[j])).unwrap_or(a);
         keep.extend(if lo <= hi { [lo, hi] } else { [hi, lo] });
     }
     keep.push(n - 1);
     keep.dedup();
-    (keep.iter().map(|&i| x[i]).collect(), keep.iter().map(|&i| y[i]).collect())
+    (
+        keep.iter().map(|&i| x[i]).collect(),
+        keep.iter().map(|&i| y[i]).collect(),
+    )
 }
 
 /// A white picture with the title, the axes over the ranges and their labels.

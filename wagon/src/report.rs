@@ -20,7 +20,10 @@ pub enum ReportError {
     NoSummary { path: PathBuf, reason: String },
     /// `summary.json` is not a JSON object.
     BadSummary { path: PathBuf, reason: String },
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        path: PathBuf,
+        error: std::io::Error,
+    },
 }
 
 impl fmt::Display for ReportError {
@@ -367,7 +370,11 @@ mod tests {
                               {"name": "car_body_mass", "unit": "kg", "value": 12400.0}]}"#,
         )
         .unwrap();
-        fs::write(dir.join("b.svg"), "<?xml version=\"1.0\"?>\n<svg><path d=\"M0 0\"/></svg>").unwrap();
+        fs::write(
+            dir.join("b.svg"),
+            "<?xml version=\"1.0\"?>\n<svg><path d=\"M0 0\"/></svg>",
+        )
+        .unwrap();
         fs::write(dir.join("a.svg"), "<svg><polyline/></svg>").unwrap();
         let path = write(&dir, "wagon hunting").unwrap();
         let html = fs::read_to_string(path).unwrap();
@@ -402,7 +409,10 @@ mod tests {
         assert_eq!(number(12400.000001), "12400");
         assert_eq!(number(2.5e-7), "2.50000e-7");
         assert_eq!(escape("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
-        assert_eq!(label("peak_lateral_velocity_m_per_s"), "peak lateral velocity [m/s]");
+        assert_eq!(
+            label("peak_lateral_velocity_m_per_s"),
+            "peak lateral velocity [m/s]"
+        );
         assert_eq!(label("case.speed_m_per_s"), "case.speed [m/s]");
         assert_eq!(label("m"), "m");
     }

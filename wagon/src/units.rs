@@ -766,8 +766,21 @@ mod tests {
         use proptest::prelude::*;
 
         const WRITTEN: &[&str] = &[
-            "58MN/m", "5 mm", "23m/s", "1/40", "5.47Hz", "0.3", "10%", "6.98 kN s/m",
-            "12 kN m/rad", "37.5 deg", "206GPa", "9.81 m/s2", "58t", "-30mm", "1e-3 s",
+            "58MN/m",
+            "5 mm",
+            "23m/s",
+            "1/40",
+            "5.47Hz",
+            "0.3",
+            "10%",
+            "6.98 kN s/m",
+            "12 kN m/rad",
+            "37.5 deg",
+            "206GPa",
+            "9.81 m/s2",
+            "58t",
+            "-30mm",
+            "1e-3 s",
         ];
 
         fn config() -> ProptestConfig {

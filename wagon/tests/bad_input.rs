@@ -161,7 +161,10 @@ const TABLE: &[(&[&str], &str)] = &[
     (&["stability", "--branches", "0"], "--branches"),
     (&["stability", "--neutral-band", "-1"], "--neutral-band"),
     (&["stability", "--neutral-band", "NaN"], "--neutral-band"),
-    (&["stability", "--max-frequency", "infHz"], "--max-frequency"),
+    (
+        &["stability", "--max-frequency", "infHz"],
+        "--max-frequency",
+    ),
     (&["stability", "--model", "."], "--model"),
     (&["critical-speed", "--threshold", "-1mm"], "--threshold"),
     (&["critical-speed", "--cycle-time", "0s"], "--cycle-time"),
@@ -213,7 +216,13 @@ fn an_unwritable_results_folder_is_refused_naming_out() {
         &["rig-study"][..],
         &["profiles"][..],
         &["modes"][..],
-        &["figures", "--quick", "--docs", concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"), "--check"][..],
+        &[
+            "figures",
+            "--quick",
+            "--docs",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"),
+            "--check",
+        ][..],
     ] {
         assert_refused_with_out(args, out.to_str().unwrap(), "--out");
     }
@@ -227,7 +236,10 @@ fn a_report_of_a_folder_that_is_no_run_is_refused_saying_what_to_give() {
     let path = dir.to_str().unwrap();
     assert_refused(&wagon(&["report", path]), "not a folder");
     std::fs::create_dir_all(&dir).unwrap();
-    assert_refused(&wagon(&["report", path]), "give the results folder of a run");
+    assert_refused(
+        &wagon(&["report", path]),
+        "give the results folder of a run",
+    );
     std::fs::write(dir.join("summary.json"), "{ not json").unwrap();
     assert_refused(&wagon(&["report", path]), "not a run summary");
     assert!(!dir.join("report.html").exists());

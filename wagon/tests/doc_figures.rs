@@ -65,6 +65,8 @@ fn a_figure_that_differs_from_the_run_fails_the_check_and_is_named() {
     assert_eq!(run.status.code(), Some(1), "{e}");
     assert!(e.contains(&off) && e.contains(&wedge), "{e}");
     // --check writes nothing.
-    assert!(fs::read_to_string(copy.join("validation.md")).unwrap().contains(&off));
+    assert!(fs::read_to_string(copy.join("validation.md"))
+        .unwrap()
+        .contains(&off));
     let _ = fs::remove_dir_all(&dir);
 }

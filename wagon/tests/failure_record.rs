@@ -60,21 +60,43 @@ fn a_failed_run_keeps_its_record_and_says_where_it_stopped() {
     ]);
     let e = stderr(&run);
     assert_eq!(run.status.code(), Some(1), "{e}");
-    assert!(e.contains("integration stopped at t = ") && e.contains("step"), "{e}");
+    assert!(
+        e.contains("integration stopped at t = ") && e.contains("step"),
+        "{e}"
+    );
     assert!(e.contains("what was recorded up to then is in"), "{e}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "failed");
     let at = summary["failed_at_s"].as_f64().unwrap();
     assert!((0.095..=0.1).contains(&at), "failed at {at} s");
     assert!(summary["step"].as_u64().unwrap() > 0);
-    assert!(summary["reason"].as_str().unwrap().contains("integration stopped"));
+    assert!(summary["reason"]
+        .as_str()
+        .unwrap()
+        .contains("integration stopped"));
     assert!(summary["last_outputs"].as_object().unwrap().len() > 10);
     // The record up to the last sample before the failure, every row finite.
     let csv = fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let last: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
-    assert!(last <= at && last > at - 2e-3, "last row at {last} s, failure at {at} s");
-    assert_eq!(csv.lines().count() - 1, summary["recorded_rows"].as_u64().unwrap() as usize);
-    assert!(fs::read_to_string(out.join("report.html")).unwrap().contains("failed"));
+    let last: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        last <= at && last > at - 2e-3,
+        "last row at {last} s, failure at {at} s"
+    );
+    assert_eq!(
+        csv.lines().count() - 1,
+        summary["recorded_rows"].as_u64().unwrap() as usize
+    );
+    assert!(fs::read_to_string(out.join("report.html"))
+        .unwrap()
+        .contains("failed"));
     let _ = fs::remove_dir_all(&dir);
 }
 
@@ -105,13 +127,19 @@ fn a_sweep_records_a_failed_case_goes_on_and_does_not_run_it_again() {
     let first = sweep();
     let e = stderr(&first);
     assert_eq!(first.status.code(), Some(1), "{e}");
-    assert!(e.contains("1 case(s) failed") && e.contains("23 m/s 5 mm"), "{e}");
+    assert!(
+        e.contains("1 case(s) failed") && e.contains("23 m/s 5 mm"),
+        "{e}"
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["cases"], 1);
     let failed = summary["failed_cases"].as_array().unwrap();
     assert_eq!(failed.len(), 1);
     assert_eq!(failed[0]["case"]["speed_m_per_s"], 23.0);
-    assert!(failed[0]["reason"].as_str().unwrap().contains("integration stopped"));
+    assert!(failed[0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("integration stopped"));
     let table = fs::read_to_string(out.join("bifurcation.csv")).unwrap();
     assert_eq!(table.lines().count(), 2, "{table}");
     assert!(table.lines().nth(1).unwrap().starts_with("22,"), "{table}");
@@ -120,7 +148,14 @@ fn a_sweep_records_a_failed_case_goes_on_and_does_not_run_it_again() {
     // Resumed: nothing runs again, the failure stays recorded and reported.
     let again = sweep();
     assert_eq!(again.status.code(), Some(1), "{}", stderr(&again));
-    assert!(stderr(&again).contains("ran 0 case(s)"), "{}", stderr(&again));
-    assert_eq!(fs::read(out.join("cases/v23.000_d5.0000mm.failed.json")).unwrap(), record);
+    assert!(
+        stderr(&again).contains("ran 0 case(s)"),
+        "{}",
+        stderr(&again)
+    );
+    assert_eq!(
+        fs::read(out.join("cases/v23.000_d5.0000mm.failed.json")).unwrap(),
+        record
+    );
     let _ = fs::remove_dir_all(&dir);
 }

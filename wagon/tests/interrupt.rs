@@ -43,7 +43,13 @@ fn wait_for(ready: impl Fn() -> bool) {
 #[test]
 fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
     let out = scratch("hunting");
-    let child = spawn(&["hunting", "--duration", "60s", "--out", out.to_str().unwrap()]);
+    let child = spawn(&[
+        "hunting",
+        "--duration",
+        "60s",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     // The results folder exists once the run has started; then let it run.
     wait_for(|| out.exists());
     std::thread::sleep(Duration::from_millis(1500));
@@ -58,7 +64,15 @@ fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
     assert!(at > 0.0 && at < 60.0, "{at}");
     assert!(summary["worst_states"].as_array().unwrap().is_empty());
     let csv = fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let last: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    let last: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(last <= at && last > at - 0.01, "{last} {at}");
     let _ = fs::remove_dir_all(&out);
 }
@@ -97,9 +111,34 @@ fn ctrl_c_stops_a_sweep_keeping_its_finished_cases_and_it_goes_on() {
     let kept = case_count(&out);
     assert!((1..4).contains(&kept), "{kept} cases kept");
     assert!(!out.join("bifurcation.csv").exists());
-    let again = Command::new(env!("CARGO_BIN_EXE_wagon")).args(args).output().unwrap();
+    let again = Command::new(env!("CARGO_BIN_EXE_wagon"))
+        .args(args)
+        .output()
+        .unwrap();
     assert!(again.status.success(), "{}", stderr(&again));
-    assert!(stderr(&again).contains(&format!("ran {} case(s)", 4 - kept)), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains(&format!("ran {} case(s)", 4 - kept)),
+        "{}",
+        stderr(&again)
+    );
     assert_eq!(case_count(&out), 4);
+    let _ = fs::remove_dir_all(&out);
+}
+
+#[test]
+fn ctrl_c_stops_a_ramp_down_keeping_the_ramp_so_far() {
+    let out = scratch("critical");
+    let child = spawn(&["critical-speed", "--out", out.to_str().unwrap()]);
+    wait_for(|| out.exists());
+    std::thread::sleep(Duration::from_millis(1500));
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("the ramp so far"), "{e}");
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    let ramp = fs::read_to_string(out.join("ramp.csv")).unwrap();
+    assert!(ramp.lines().count() > 2, "{ramp}");
     let _ = fs::remove_dir_all(&out);
 }

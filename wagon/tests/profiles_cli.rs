@@ -39,7 +39,10 @@ fn the_four_reference_wheels_on_the_reference_rail_complete_with_a_conicity_tabl
         ]);
         assert_ok(&run);
         let note = stderr(&run);
-        assert!(note.contains("the table ends where contact does"), "{wheel}: {note}");
+        assert!(
+            note.contains("the table ends where contact does"),
+            "{wheel}: {note}"
+        );
         let summary = read_json(&out.join("summary.json"));
         let (from, to) = (
             summary["table_from_m"].as_f64().unwrap(),
@@ -47,13 +50,19 @@ fn the_four_reference_wheels_on_the_reference_rail_complete_with_a_conicity_tabl
         );
         // Mirror profiles: the table ends at the same |y| on both sides,
         // short of the default 9 mm and past the flange contact.
-        assert!((from + to).abs() < 1e-9 && to > 5e-3 && to < 9e-3, "{wheel}: {from} {to}");
+        assert!(
+            (from + to).abs() < 1e-9 && to > 5e-3 && to < 9e-3,
+            "{wheel}: {from} {to}"
+        );
         assert!(summary["table_end_note"]
             .as_str()
             .unwrap()
             .contains("left the rail"));
         let conicity = summary["conicity_3mm_klingel"].as_f64().unwrap();
-        assert!(conicity.is_finite() && conicity >= 0.0, "{wheel}: {conicity}");
+        assert!(
+            conicity.is_finite() && conicity >= 0.0,
+            "{wheel}: {conicity}"
+        );
         let table = fs::read_to_string(out.join("conicity.csv")).unwrap();
         let rows: Vec<Vec<f64>> = table
             .lines()
@@ -69,8 +78,14 @@ fn the_four_reference_wheels_on_the_reference_rail_complete_with_a_conicity_tabl
             let delta_r = fs::read_to_string(out.join("contact_table.csv")).unwrap();
             let header: Vec<&str> = delta_r.lines().next().unwrap().split(',').collect();
             let (y, dr) = (
-                header.iter().position(|h| h.starts_with("lateral")).unwrap(),
-                header.iter().position(|h| h.starts_with("rolling_radius_difference")).unwrap(),
+                header
+                    .iter()
+                    .position(|h| h.starts_with("lateral"))
+                    .unwrap(),
+                header
+                    .iter()
+                    .position(|h| h.starts_with("rolling_radius_difference"))
+                    .unwrap(),
             );
             for line in delta_r.lines().skip(1) {
                 let v: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();

@@ -50,7 +50,12 @@ fn cases(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     entries
         .flatten()
         .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
-        .map(|e| (e.file_name().to_string_lossy().into_owned(), fs::read(e.path()).unwrap()))
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                fs::read(e.path()).unwrap(),
+            )
+        })
         .collect()
 }
 
@@ -89,7 +94,10 @@ fn run_with_kills(args: &[String], dir: &Path, seed: u64) -> usize {
                 std::thread::sleep(delay.next().unwrap());
                 break None;
             }
-            assert!(started.elapsed() < Duration::from_secs(120), "the sweep hangs");
+            assert!(
+                started.elapsed() < Duration::from_secs(120),
+                "the sweep hangs"
+            );
             std::thread::sleep(Duration::from_millis(10));
         };
         let status = match finished {
@@ -127,7 +135,10 @@ fn a_sweep_killed_and_resumed_computes_each_case_once_and_matches_an_uninterrupt
     let kills = run_with_kills(&sweep_args(&killed, &[]), &killed, 0x9e3779b97f4a7c15);
     assert!(kills >= 2, "only {kills} kills");
     assert_eq!(cases(&killed).len(), 4);
-    assert_eq!(fs::read_to_string(killed.join("bifurcation.csv")).unwrap(), table);
+    assert_eq!(
+        fs::read_to_string(killed.join("bifurcation.csv")).unwrap(),
+        table
+    );
     // No temporary file of a killed writer is left behind.
     let stray: Vec<_> = fs::read_dir(killed.join("cases"))
         .unwrap()
@@ -150,7 +161,10 @@ fn a_sweep_killed_and_resumed_computes_each_case_once_and_matches_an_uninterrupt
         merged.to_str().unwrap(),
     ]);
     assert_ok(&merge);
-    assert_eq!(fs::read_to_string(merged.join("bifurcation.csv")).unwrap(), table);
+    assert_eq!(
+        fs::read_to_string(merged.join("bifurcation.csv")).unwrap(),
+        table
+    );
     for dir in [reference, killed, s0, s1, merged] {
         let _ = fs::remove_dir_all(dir);
     }

@@ -79,7 +79,10 @@ mod tests {
         for k in [585e3_f64, 2930e3] {
             let analytic = 2.0 * std::f64::consts::PI * (596.0 / k).sqrt();
             let period = bounce_period(k).unwrap();
-            assert!((period / analytic - 1.0).abs() < 2e-3, "{period} against {analytic}");
+            assert!(
+                (period / analytic - 1.0).abs() < 2e-3,
+                "{period} against {analytic}"
+            );
         }
     }
 
@@ -87,7 +90,13 @@ mod tests {
     #[test]
     fn the_authoring_guide_quotes_this_crate() {
         let guide = include_str!("../../../docs/authoring.md");
-        assert!(guide.contains(include_str!("main.rs")), "docs/authoring.md: update section 8 from examples/own-crate/src/main.rs");
-        assert!(guide.contains(include_str!("../Cargo.toml")), "docs/authoring.md: update section 8 from examples/own-crate/Cargo.toml");
+        assert!(
+            guide.contains(include_str!("main.rs")),
+            "docs/authoring.md: update section 8 from examples/own-crate/src/main.rs"
+        );
+        assert!(
+            guide.contains(include_str!("../Cargo.toml")),
+            "docs/authoring.md: update section 8 from examples/own-crate/Cargo.toml"
+        );
     }
 }

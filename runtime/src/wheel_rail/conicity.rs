@@ -261,9 +261,9 @@ pub fn contact_table_to_edge(
     let (up, above) = walk(&mut (first_up..=steps))?;
     let (mut down, below) = walk(&mut (0..first_up).rev())?;
     if up.is_empty() || down.len() + up.len() < 2 {
-        return Err(reason.unwrap_or_else(|| {
-            ContactError("the wheelset has no contact at y = 0".into())
-        }));
+        return Err(
+            reason.unwrap_or_else(|| ContactError("the wheelset has no contact at y = 0".into()))
+        );
     }
     down.reverse();
     down.extend(up);

@@ -56,6 +56,8 @@ pub struct Args {
 
 #[derive(Serialize)]
 struct Summary<'a> {
+    /// `completed`, or `interrupted` (Ctrl-C: the ramp so far).
+    status: &'static str,
     model: &'a str,
     /// How the model's programs ran: `compiled`, `jit` or `interpreter`.
     backend: &'static str,
@@ -93,6 +95,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     )?;
     check_speeds(wagon.as_mut(), "--end-speed", &[settings.end_speed_m_per_s])?;
     let out = OutputDir::create(&args.out)?;
+    crate::interrupt::install();
     let span = settings.start_speed_m_per_s - settings.end_speed_m_per_s;
     let bar = ProgressBar::new(1000);
     if let Ok(style) = ProgressStyle::with_template("ramp [{bar:40}] {msg} (elapsed {elapsed})") {
@@ -149,29 +152,37 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     )?;
     let threshold = [settings.threshold_m * 1e3; 2];
     let ends = [settings.end_speed_m_per_s, settings.start_speed_m_per_s];
-    plot::lines(
-        &out.file("amplitude_against_speed.png"),
-        &PlotSpec {
-            title: "Ramp-down: leading wheelset amplitude against speed",
-            x_label: "speed [m/s]",
-            y_label: "amplitude over the window [mm]",
-            series: &[
-                Series {
-                    name: "amplitude",
-                    x: &speed,
-                    y: &amplitude,
-                },
-                Series {
-                    name: "threshold",
-                    x: &ends,
-                    y: &threshold,
-                },
-            ],
-        },
-    )?;
+    // An interrupted ramp may not have reached its first window.
+    if !speed.is_empty() {
+        plot::lines(
+            &out.file("amplitude_against_speed.png"),
+            &PlotSpec {
+                title: "Ramp-down: leading wheelset amplitude against speed",
+                x_label: "speed [m/s]",
+                y_label: "amplitude over the window [mm]",
+                series: &[
+                    Series {
+                        name: "amplitude",
+                        x: &speed,
+                        y: &amplitude,
+                    },
+                    Series {
+                        name: "threshold",
+                        x: &ends,
+                        y: &threshold,
+                    },
+                ],
+            },
+        )?;
+    }
     out.write_json(
         "summary.json",
         &Summary {
+            status: if ramp.interrupted {
+                "interrupted"
+            } else {
+                "completed"
+            },
             model: entry.name,
             backend: entry.backend(),
             method: "ramp-down: from the limit cycle at the start speed on smooth track, \
@@ -185,6 +196,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             wall_time_s: ramp.wall_time_s,
         },
     )?;
+    if ramp.interrupted {
+        return Err(CliError::Interrupted(format!(
+            "interrupted at {:.2} m/s: the ramp so far ({} windows) is in {}",
+            ramp.speed
+                .last()
+                .copied()
+                .unwrap_or(settings.start_speed_m_per_s),
+            ramp.points.len(),
+            out.path().display()
+        )));
+    }
     match ramp.critical_speed_m_per_s {
         Some(v) => println!(
             "nonlinear critical speed {v:.2} m/s ({:.0} km/h); {:.0} s wall; results in {}",

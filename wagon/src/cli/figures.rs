@@ -123,14 +123,24 @@ const BLOCKS: &[Block] = &[
         name: "main-job",
         doc: "validation.md",
         quick: false,
-        header: &["figure", "reference (section 6)", "computed", "reproduced by"],
+        header: &[
+            "figure",
+            "reference (section 6)",
+            "computed",
+            "reproduced by",
+        ],
         rows: main_job_rows,
     },
     Block {
         name: "backends",
         doc: "performance.md",
         quick: false,
-        header: &["main job (`wagon hunting --backend B`)", "compiled", "jit", "interpreter"],
+        header: &[
+            "main job (`wagon hunting --backend B`)",
+            "compiled",
+            "jit",
+            "interpreter",
+        ],
         rows: backend_rows,
     },
 ];
@@ -265,7 +275,11 @@ fn block_span(text: &str, name: &str) -> Result<(usize, usize), String> {
     let b = text
         .find(&begin)
         .ok_or_else(|| format!("no `{begin} -->` marker"))?;
-    let body = b + text[b..].find('\n').ok_or("the begin marker ends the file")? + 1;
+    let body = b
+        + text[b..]
+            .find('\n')
+            .ok_or("the begin marker ends the file")?
+        + 1;
     let e = text[body..]
         .find(&end)
         .ok_or_else(|| format!("no `{end}` marker after `{begin}`"))?;
@@ -282,7 +296,11 @@ fn row_line(cells: &[String]) -> String {
 fn render(block: &Block, rows: &[Row], commit: &str) -> String {
     let mut out = format!("{STAMP}{commit}.\n\n");
     out.push_str(&row_line(
-        &block.header.iter().map(|h| h.to_string()).collect::<Vec<_>>(),
+        &block
+            .header
+            .iter()
+            .map(|h| h.to_string())
+            .collect::<Vec<_>>(),
     ));
     out.push('\n');
     out.push_str(&row_line(&vec!["---".to_string(); block.header.len()]));
@@ -359,19 +377,39 @@ fn quick_rows(runs: &Runs) -> Result<Vec<Row>, String> {
     let energy = |case: &str| n(case, "dissipated_energy_per_cycle");
     Ok(vec![
         row(
-            ["wedge spring set, k_z", "Table 2.2: 585 kN/m (583 checked)", "", springs],
+            [
+                "wedge spring set, k_z",
+                "Table 2.2: 585 kN/m (583 checked)",
+                "",
+                springs,
+            ],
             k("wedge_spring.kz", 1e3, "kN/m", 1)?,
         ),
         row(
-            ["wedge spring set, k_x = k_y", "Table 2.2: 479 kN/m (478 checked)", "", springs],
+            [
+                "wedge spring set, k_x = k_y",
+                "Table 2.2: 479 kN/m (478 checked)",
+                "",
+                springs,
+            ],
             k("wedge_spring.kx", 1e3, "kN/m", 1)?,
         ),
         row(
-            ["wedge spring set, k_theta = k_beta", "Table 2.2: 12 kN m/rad (11.8 checked)", "", springs],
+            [
+                "wedge spring set, k_theta = k_beta",
+                "Table 2.2: 12 kN m/rad (11.8 checked)",
+                "",
+                springs,
+            ],
             k("wedge_spring.ktheta", 1e3, "kN m/rad", 2)?,
         ),
         row(
-            ["wedge spring set, k_psi", "Table 2.2: 5 kN m/rad (4.5 checked)", "", springs],
+            [
+                "wedge spring set, k_psi",
+                "Table 2.2: 5 kN m/rad (4.5 checked)",
+                "",
+                springs,
+            ],
             k("wedge_spring.kpsi", 1e3, "kN m/rad", 2)?,
         ),
         row(
@@ -379,11 +417,21 @@ fn quick_rows(runs: &Runs) -> Result<Vec<Row>, String> {
             k("bolster_nest.kz", 1e3, "kN/m", 0)?,
         ),
         row(
-            ["bolster nest, k_x = k_y", "Table 2.2: 2 397 kN/m", "", springs],
+            [
+                "bolster nest, k_x = k_y",
+                "Table 2.2: 2 397 kN/m",
+                "",
+                springs,
+            ],
             k("bolster_nest.kx", 1e3, "kN/m", 0)?,
         ),
         row(
-            ["bolster nest, k_theta / k_beta", "Table 2.2: 73 / 97 kN m/rad", "", springs],
+            [
+                "bolster nest, k_theta / k_beta",
+                "Table 2.2: 73 / 97 kN m/rad",
+                "",
+                springs,
+            ],
             format!(
                 "{:.1} / {:.1} kN m/rad",
                 n("springs", "bolster_nest.ktheta")? / 1e3,
@@ -395,7 +443,12 @@ fn quick_rows(runs: &Runs) -> Result<Vec<Row>, String> {
             k("bolster_nest.kpsi", 1e3, "kN m/rad", 1)?,
         ),
         row(
-            ["bolster bounce, empty / loaded", "section 4: 5.47 / 2.41 Hz", "", springs],
+            [
+                "bolster bounce, empty / loaded",
+                "section 4: 5.47 / 2.41 Hz",
+                "",
+                springs,
+            ],
             format!(
                 "{:.2} / {:.2} Hz",
                 n("springs", "bolster_bounce.empty_hz")?,
@@ -462,7 +515,12 @@ fn main_job_rows(runs: &Runs) -> Result<Vec<Row>, String> {
     let cmd = "`wagon` (the main job)";
     Ok(vec![
         row(
-            ["leading wheelset amplitude, 23 m/s after 5 mm", "about 7 mm, held by the flange", "", cmd],
+            [
+                "leading wheelset amplitude, 23 m/s after 5 mm",
+                "about 7 mm, held by the flange",
+                "",
+                cmd,
+            ],
             format!("{:.2} mm", n("amplitude_m")? * 1e3),
         ),
         row(
@@ -474,7 +532,12 @@ fn main_job_rows(runs: &Runs) -> Result<Vec<Row>, String> {
             format!("{:.2} Hz", n("frequency_hz")?),
         ),
         row(
-            ["share of the window in flange contact", "the flange holds the cycle", "", cmd],
+            [
+                "share of the window in flange contact",
+                "the flange holds the cycle",
+                "",
+                cmd,
+            ],
             format!("{:.0} %", n("flange_contact_share")? * 100.0),
         ),
     ])
@@ -542,7 +605,9 @@ mod tests {
 
     #[test]
     fn a_missing_marker_is_named() {
-        assert!(block_span(DOC, "u").unwrap_err().contains("figures:u begin"));
+        assert!(block_span(DOC, "u")
+            .unwrap_err()
+            .contains("figures:u begin"));
         let cut = &DOC[..DOC.find("<!-- figures:t end").unwrap()];
         assert!(block_span(cut, "t").unwrap_err().contains("figures:t end"));
     }

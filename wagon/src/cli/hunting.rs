@@ -294,7 +294,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let result = match result {
         Ok(result) => result,
         Err(HuntingError::Failed(run)) => {
-            return Err(record_failure(&out, &entry, &case, args.sample, wagon.as_ref(), &run, stride))
+            return Err(record_failure(
+                &out,
+                &entry,
+                &case,
+                args.sample,
+                wagon.as_ref(),
+                &run,
+                stride,
+            ))
         }
         Err(e) => return Err(e.into()),
     };
@@ -436,13 +444,21 @@ fn record_failure(
     let mut message = format!(
         "the wagon's simulation {}: {}; what was recorded up to then is in {} \
          (timeseries.csv, summary.json with \"status\": \"{}\")",
-        if interrupted { "was interrupted" } else { "failed" },
+        if interrupted {
+            "was interrupted"
+        } else {
+            "failed"
+        },
         run.error,
         out.path().display(),
         summary.status
     );
     let written = write_timeseries(out, wagon, &run.time, &run.record, stride)
-        .and_then(|()| out.write_json("summary.json", &summary).map(|_| ()).map_err(CliError::from))
+        .and_then(|()| {
+            out.write_json("summary.json", &summary)
+                .map(|_| ())
+                .map_err(CliError::from)
+        })
         .and_then(|()| {
             report::write(out.path(), &format!("wagon hunting ({})", summary.status))
                 .map(|_| ())

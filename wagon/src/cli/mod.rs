@@ -45,7 +45,9 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::BadInput(m) | CliError::Failed(m) | CliError::Interrupted(m) => f.write_str(m),
+            CliError::BadInput(m) | CliError::Failed(m) | CliError::Interrupted(m) => {
+                f.write_str(m)
+            }
         }
     }
 }

@@ -94,7 +94,10 @@ struct Summary {
 /// Where the table stopped short of the range asked for, in words.
 fn end_note(end: &TableEnd) -> String {
     let at = |y: Option<f64>| y.map(|y| format!("{:.2} mm", y * 1e3));
-    let sides: Vec<String> = [at(end.below), at(end.above)].into_iter().flatten().collect();
+    let sides: Vec<String> = [at(end.below), at(end.above)]
+        .into_iter()
+        .flatten()
+        .collect();
     format!(
         "the table ends where contact does, at y = {}: {}",
         sides.join(" and "),
@@ -145,18 +148,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let failed = |e: runtime::wheel_rail::ContactError| CliError::Failed(e.to_string());
     let penetration = static_penetration(&element, args.wheel_load).map_err(failed)?;
     let steps = (2.0 * args.max_displacement / STEP).round() as usize;
-    let contact =
-        contact_table_to_edge(&element, args.max_displacement, steps, penetration)
-            .map_err(failed)?;
+    let contact = contact_table_to_edge(&element, args.max_displacement, steps, penetration)
+        .map_err(failed)?;
     let table = contact.rows;
     let note = contact.ends.as_ref().map(end_note);
     if let Some(note) = &note {
         eprintln!("wagon profiles: {note}");
     }
-    let centre_index = table
-        .iter()
-        .position(|r| r.lateral >= -1e-15)
-        .unwrap_or(0);
+    let centre_index = table.iter().position(|r| r.lateral >= -1e-15).unwrap_or(0);
     let centre = &table[centre_index];
     let e0 = 0.5 * (centre.left.lateral - centre.right.lateral);
     let delta_r = DeltaR::from_table(&table).map_err(failed)?;

@@ -11,7 +11,8 @@ use crate::hunting::{self, HuntingCase};
 use crate::plot::{self, PlotSpec, Series};
 use crate::report;
 use crate::sweep::{
-    bifurcation_csv, parse_range, thresholds, CaseRecord, FailedCase, Shard, SweepDir, SweepSettings, Threshold,
+    bifurcation_csv, parse_range, thresholds, CaseRecord, FailedCase, Shard, SweepDir,
+    SweepSettings, Threshold,
 };
 use crate::units;
 use crate::vehicle::{self, VehicleEntry};
