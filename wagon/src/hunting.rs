@@ -206,7 +206,7 @@ impl FailedRun {
     }
 
     /// Time of the last accepted state, from the end of settling [s].
-    pub fn failed_at(&self) -> Option<f64> {
+    pub fn stopped_at(&self) -> Option<f64> {
         match &self.error {
             SolveError::Stopped(s) => Some(s.t - SETTLING_TIME),
             SolveError::InvalidInput(_) => None,

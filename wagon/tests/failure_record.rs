@@ -67,7 +67,7 @@ fn a_failed_run_keeps_its_record_and_says_where_it_stopped() {
     assert!(e.contains("what was recorded up to then is in"), "{e}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "failed");
-    let at = summary["failed_at_s"].as_f64().unwrap();
+    let at = summary["stopped_at_s"].as_f64().unwrap();
     assert!((0.095..=0.1).contains(&at), "failed at {at} s");
     assert!(summary["step"].as_u64().unwrap() > 0);
     assert!(summary["reason"]

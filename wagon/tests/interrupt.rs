@@ -4,7 +4,7 @@
 //! finished cases, exits 130, and the same command goes on from there.
 
 mod common;
-use common::{read_json, stderr};
+use common::{read_json, stderr, sweep_case_files};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -60,7 +60,7 @@ fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
     assert!(e.contains("interrupted"), "{e}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
-    let at = summary["failed_at_s"].as_f64().unwrap();
+    let at = summary["stopped_at_s"].as_f64().unwrap();
     assert!(at > 0.0 && at < 60.0, "{at}");
     assert!(summary["worst_states"].as_array().unwrap().is_empty());
     let csv = fs::read_to_string(out.join("timeseries.csv")).unwrap();
@@ -78,11 +78,7 @@ fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
 }
 
 fn case_count(dir: &Path) -> usize {
-    fs::read_dir(dir.join("cases")).map_or(0, |d| {
-        d.flatten()
-            .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
-            .count()
-    })
+    sweep_case_files(dir).len()
 }
 
 #[test]

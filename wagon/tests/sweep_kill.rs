@@ -5,7 +5,7 @@
 //! shards killed and resumed, then merged.
 
 mod common;
-use common::{assert_ok, wagon};
+use common::{assert_ok, sweep_case_files, wagon};
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -42,23 +42,6 @@ fn sweep_args(out: &Path, extra: &[&str]) -> Vec<String> {
     args
 }
 
-/// The case files of a sweep folder and their contents.
-fn cases(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let Ok(entries) = fs::read_dir(dir.join("cases")) else {
-        return BTreeMap::new();
-    };
-    entries
-        .flatten()
-        .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
-        .map(|e| {
-            (
-                e.file_name().to_string_lossy().into_owned(),
-                fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect()
-}
-
 /// A small deterministic sequence of delays, 0..max ms.
 fn delays(seed: u64, max: u64) -> impl Iterator<Item = Duration> {
     let mut x = seed;
@@ -78,7 +61,7 @@ fn run_with_kills(args: &[String], dir: &Path, seed: u64) -> usize {
     let mut kills = 0;
     let mut delay = delays(seed, 250);
     for _round in 0..20 {
-        let before = cases(dir).len();
+        let before = sweep_case_files(dir).len();
         let mut child = Command::new(env!("CARGO_BIN_EXE_wagon"))
             .args(args)
             .stdout(Stdio::null())
@@ -90,7 +73,7 @@ fn run_with_kills(args: &[String], dir: &Path, seed: u64) -> usize {
             if let Some(status) = child.try_wait().unwrap() {
                 break Some(status);
             }
-            if cases(dir).len() > before {
+            if sweep_case_files(dir).len() > before {
                 std::thread::sleep(delay.next().unwrap());
                 break None;
             }
@@ -109,7 +92,7 @@ fn run_with_kills(args: &[String], dir: &Path, seed: u64) -> usize {
                 None
             }
         };
-        for (name, text) in cases(dir) {
+        for (name, text) in sweep_case_files(dir) {
             if let Some(old) = seen.get(&name) {
                 assert_eq!(old, &text, "{name} was computed again after a kill");
             }
@@ -134,7 +117,7 @@ fn a_sweep_killed_and_resumed_computes_each_case_once_and_matches_an_uninterrupt
     let killed = scratch("killed");
     let kills = run_with_kills(&sweep_args(&killed, &[]), &killed, 0x9e3779b97f4a7c15);
     assert!(kills >= 2, "only {kills} kills");
-    assert_eq!(cases(&killed).len(), 4);
+    assert_eq!(sweep_case_files(&killed).len(), 4);
     assert_eq!(
         fs::read_to_string(killed.join("bifurcation.csv")).unwrap(),
         table

@@ -362,7 +362,7 @@ struct FailedSummary<'a> {
     /// Why: the solver's report, with the step and the worst states.
     reason: String,
     /// Time of the last accepted state, from the end of settling [s].
-    failed_at_s: Option<f64>,
+    stopped_at_s: Option<f64>,
     /// Number of the step that failed.
     step: Option<usize>,
     /// The states that caused the failure, worst first.
@@ -422,7 +422,7 @@ fn record_failure(
         case,
         sample_s: sample,
         reason: run.error.to_string(),
-        failed_at_s: run.failed_at(),
+        stopped_at_s: run.stopped_at(),
         step: stopped.map(|s| s.step),
         worst_states: stopped
             .map(|s| {

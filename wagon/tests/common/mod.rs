@@ -33,3 +33,19 @@ pub fn read_json(path: &std::path::Path) -> serde_json::Value {
     let text = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_slice(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
+
+/// A sweep folder's case files (finished and failed, not the temporary
+/// files of a writer) by name, with their contents.
+pub fn sweep_case_files(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let Ok(entries) = std::fs::read_dir(dir.join("cases")) else {
+        return Default::default();
+    };
+    entries
+        .flatten()
+        .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+        .map(|e| {
+            let text = std::fs::read(e.path()).unwrap();
+            (e.file_name().to_string_lossy().into_owned(), text)
+        })
+        .collect()
+}
