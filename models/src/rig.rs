@@ -12,7 +12,7 @@
 //! right -1) mirrors y.
 
 use model_dsl::model;
-use runtime::solver::{Park, ParkOptions, Recorder, SolveError, SolveStats};
+use runtime::solver::{Park, ParkOptions, Recorder, SolveError, SolveStats, StopReason};
 use runtime::System;
 use serde::Serialize;
 
@@ -316,6 +316,13 @@ pub enum RigError {
     Failed(String),
 }
 
+impl RigError {
+    /// Whether the run was stopped by its caller ([`run_until`]).
+    pub fn interrupted(&self) -> bool {
+        matches!(self, RigError::Solver(SolveError::Stopped(s)) if s.reason == StopReason::Interrupted)
+    }
+}
+
 impl std::fmt::Display for RigError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -439,6 +446,19 @@ pub fn run_with(
     opts: &ParkOptions,
     mut progress: impl FnMut(f64),
 ) -> Result<RigResult, RigError> {
+    run_until(case, opts, |t| {
+        progress(t);
+        true
+    })
+}
+
+/// [`run_with`], stopping when `go_on(t)` returns false after a step (the
+/// error is then [`RigError::Solver`] with [`runtime::solver::StopReason::Interrupted`]).
+pub fn run_until(
+    case: &RigCase,
+    opts: &ParkOptions,
+    mut go_on: impl FnMut(f64) -> bool,
+) -> Result<RigResult, RigError> {
     case.validate()?;
     let mut rig = case.model();
     let mut y = case.initial_state(&rig)?;
@@ -446,7 +466,7 @@ pub fn run_with(
     let mut rec = Recorder::every(sample_interval(case.frequency)).outputs_only();
     let start = std::time::Instant::now();
     let stats = Park::new(opts.clone())
-        .integrate_with(&mut rig, 0.0, t_end, &mut y, &mut rec, |t, _| progress(t))
+        .integrate_until(&mut rig, 0.0, t_end, &mut y, &mut rec, |t, _| go_on(t))
         .map_err(RigError::Solver)?;
     let wall_time = start.elapsed().as_secs_f64();
     let column = |name: &str| -> Result<Vec<f64>, RigError> {

@@ -189,9 +189,9 @@ impl StaticDrops {
     /// `car_body_mass` (bogies of Table 2.1; weights shared equally by the
     /// axles, the boxes and the centre plates).
     pub fn of_wagon(car_body_mass: f64) -> Result<Self, String> {
-        let element = WheelRailElement::standard().map_err(|e| e.0)?;
+        let element = WheelRailElement::standard().map_err(|e| e.to_string())?;
         let wheel_load = (car_body_mass + 2.0 * mass::BOGIE) * GRAVITY / 8.0;
-        let wheelset = static_penetration(&element, wheel_load).map_err(|e| e.0)?;
+        let wheelset = static_penetration(&element, wheel_load).map_err(|e| e.to_string())?;
         Ok(Self::above_wheelsets(car_body_mass, wheelset))
     }
 

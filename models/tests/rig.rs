@@ -443,3 +443,25 @@ fn cycle_integral_cuts_the_window_between_samples() {
     // worth up to 1e-5; the cut one leaves the trapezoid's rounding
     assert!(one_period.abs() < 1e-7, "{one_period}");
 }
+
+/// A run whose caller stops it ends with an error that says so (Ctrl-C on
+/// `wagon rig-study`), at the first step past the stop and not later.
+#[test]
+fn a_stopped_rig_run_says_it_was_interrupted() {
+    let case = RigCase::new(Direction::Vertical, Load::Empty);
+    let mut last = 0.0;
+    let err = rig::run_until(&case, &rig::solver_options(), |t| {
+        last = t;
+        t < 0.2
+    })
+    .unwrap_err();
+    assert!(err.interrupted(), "{err}");
+    assert!((0.2..0.21).contains(&last), "{last}");
+    let bad = RigCase {
+        kc: -1.0,
+        ..case.clone()
+    };
+    assert!(!rig::run_until(&bad, &rig::solver_options(), |_| true)
+        .unwrap_err()
+        .interrupted());
+}

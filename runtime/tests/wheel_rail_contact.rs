@@ -278,7 +278,13 @@ fn fastsim_derivatives_match_central_differences() {
 
 #[test]
 fn bad_fastsim_grids_are_rejected() {
-    assert!(FastsimGrid::new(0, 20).unwrap_err().0.contains("1..256"));
+    assert!(FastsimGrid::new(0, 20)
+        .unwrap_err()
+        .to_string()
+        .contains("1..256"));
     assert!(FastsimGrid::new(10, 1000).is_err());
-    assert!(KalkerTable::new(0.7).unwrap_err().0.contains("0 .. 0.5"));
+    assert!(KalkerTable::new(0.7)
+        .unwrap_err()
+        .to_string()
+        .contains("0 .. 0.5"));
 }

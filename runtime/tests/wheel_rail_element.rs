@@ -298,17 +298,20 @@ fn bad_input_gives_errors() {
         speed: 0.0,
         ..input()
     };
-    let err = e.evaluate(&state, &slow, &mut out).unwrap_err().0;
+    let err = e.evaluate(&state, &slow, &mut out).unwrap_err().to_string();
     assert!(err.contains("V >= 0.1"), "{err}");
     let mut nan = state;
     nan.velocity[1] = f64::NAN;
     assert!(e
         .evaluate(&nan, &input(), &mut out)
         .unwrap_err()
-        .0
+        .to_string()
         .contains("non-finite"));
     let mut inside = state;
     inside.position[2] = -0.03;
-    let err = e.evaluate(&inside, &input(), &mut out).unwrap_err().0;
+    let err = e
+        .evaluate(&inside, &input(), &mut out)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("inside the rail"), "{err}");
 }

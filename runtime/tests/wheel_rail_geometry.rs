@@ -7,8 +7,8 @@ use runtime::wheel_rail::conicity::{
 };
 use runtime::wheel_rail::profile::{ProfilePoint, SampledProfile};
 use runtime::wheel_rail::{
-    ContactGeometry, ContactParameters, RailOffset, RailProfile, Side, TrackLayout, WheelProfile,
-    WheelRailElement, WheelsetPose,
+    ContactErrorKind, ContactGeometry, ContactParameters, RailOffset, RailProfile, Side,
+    TrackLayout, WheelProfile, WheelRailElement, WheelsetPose,
 };
 use std::path::Path;
 
@@ -204,9 +204,9 @@ fn contact_at_the_profile_edge_is_an_error() {
     };
     let err = g
         .wheel_contacts(Side::Left, &pose, &RailOffset::default())
-        .unwrap_err()
-        .0;
-    assert!(err.contains("left the rail"), "{err}");
+        .unwrap_err();
+    assert_eq!(err.kind(), ContactErrorKind::LeftTheRail, "{err}");
+    assert!(err.to_string().contains("left the rail"), "{err}");
 }
 
 /// A Delta r that is flat over the amplitude gives no kinematic oscillation:
@@ -264,7 +264,15 @@ fn a_table_ends_where_the_wheel_leaves_the_rail() {
     let rows = &table.rows;
     assert!(rows.windows(2).all(|w| w[1].lateral > w[0].lateral));
     assert!(rows[0].lateral > below && rows[rows.len() - 1].lateral < above);
-    assert!(contact_table(&element, 9e-3, 360, penetration).is_err());
+    let strict_error = contact_table(&element, 9e-3, 360, penetration).unwrap_err();
+    assert_eq!(
+        strict_error.kind(),
+        ContactErrorKind::LeftTheRail,
+        "{strict_error}"
+    );
+    // A bad range is an input fault, not the end of contact.
+    let bad = contact_table_to_edge(&element, -1e-3, 360, penetration).unwrap_err();
+    assert_eq!(bad.kind(), ContactErrorKind::Invalid, "{bad}");
     // Inside the range the strict table is the same table.
     let strict = contact_table(&element, 5e-3, 200, penetration).unwrap();
     let to_edge = contact_table_to_edge(&element, 5e-3, 200, penetration).unwrap();

@@ -23,7 +23,14 @@ fn build() -> Result<Box<dyn HuntingVehicle>, String> {
 #[divan::bench(sample_count = 1, sample_size = 1)]
 fn scan_71_speeds() {
     let speeds: Vec<f64> = (0..=70).map(|k| 5.0 + 0.5 * k as f64).collect();
-    let scan = stability_scan(&build, &speeds, FrictionLinearisation::Stuck, &|_| {}).unwrap();
+    let scan = stability_scan(
+        &build,
+        &speeds,
+        FrictionLinearisation::Stuck,
+        &|_| {},
+        &|| true,
+    )
+    .unwrap();
     divan::black_box(scan.locus.first_crossing());
 }
 

@@ -19,7 +19,7 @@
 //! stand; the leading (front) bogie is measured.
 
 use crate::vehicle::HuntingVehicle;
-use runtime::solver::{Park, Recorder, SolveError, SolveStats};
+use runtime::solver::{Park, Recorder, SolveError, SolveStats, StopReason};
 use runtime::wheel_rail::element::MIN_SPEED;
 use serde::Serialize;
 
@@ -169,6 +169,20 @@ pub enum BogieTestError {
     Solver(SolveError),
     /// The run finished but its record is unusable.
     Failed(String),
+    /// The caller stopped the run (Ctrl-C): the loop so far.
+    Interrupted(Box<PartialLoop>),
+}
+
+/// The record of a test stopped before its cycle was complete.
+#[derive(Debug)]
+pub struct PartialLoop {
+    /// Time of the last accepted step [s].
+    pub stopped_at_s: f64,
+    pub time: Vec<f64>,
+    /// As [`BogieTestResult::angle`] [rad].
+    pub angle: Vec<f64>,
+    /// As [`BogieTestResult::moment`] [N m].
+    pub moment: Vec<f64>,
 }
 
 impl std::fmt::Display for BogieTestError {
@@ -177,6 +191,9 @@ impl std::fmt::Display for BogieTestError {
             BogieTestError::BadInput(m) => f.write_str(m),
             BogieTestError::Solver(e) => write!(f, "the stand's simulation failed: {e}"),
             BogieTestError::Failed(m) => f.write_str(m),
+            BogieTestError::Interrupted(p) => {
+                write!(f, "the test was interrupted at t = {:.3} s", p.stopped_at_s)
+            }
         }
     }
 }
@@ -186,13 +203,50 @@ impl std::error::Error for BogieTestError {}
 /// Recording interval [s].
 const RECORD_INTERVAL: f64 = 1e-3;
 
+fn recorded_output(record: &Recorder, name: &str) -> Result<Vec<f64>, BogieTestError> {
+    record.output(name).map(<[f64]>::to_vec).ok_or_else(|| {
+        BogieTestError::BadInput(format!(
+            "the model has no output {name}: it is not a wagon of models/wagon.model, whose bogies have the test stand"
+        ))
+    })
+}
+
+/// The loop's angle and moment as recorded ([`BogieTestResult::angle`], [`BogieTestResult::moment`]).
+fn recorded_loop(
+    record: &Recorder,
+    test: BogieTest,
+) -> Result<(Vec<f64>, Vec<f64>), BogieTestError> {
+    let state = |name: &str| {
+        record
+            .state_by_name(name)
+            .map(<[f64]>::to_vec)
+            .ok_or_else(|| BogieTestError::BadInput(format!("the model has no state {name}")))
+    };
+    Ok(match test {
+        BogieTest::Warp => (
+            recorded_output(record, "front.warp_angle")?,
+            recorded_output(record, "front.stand.warp_moment")?,
+        ),
+        BogieTest::Rotation => {
+            let bolster = state("front.bolster.rz")?;
+            let car_body = state("car_body.rz")?;
+            let angle = bolster.iter().zip(&car_body).map(|(b, c)| b - c).collect();
+            (
+                angle,
+                recorded_output(record, "front.stand.rotation_moment")?,
+            )
+        }
+    })
+}
+
 /// Puts `vehicle` on the stand for `test`, settles it, runs the cycle and
-/// measures the loop. `progress(t)` is called after each step.
+/// measures the loop. `go_on(t)` is called after each step; when it returns
+/// false the test stops with [`BogieTestError::Interrupted`].
 pub fn run_bogie_test(
     vehicle: &mut dyn HuntingVehicle,
     test: BogieTest,
     settings: &StandSettings,
-    mut progress: impl FnMut(f64),
+    mut go_on: impl FnMut(f64) -> bool,
 ) -> Result<BogieTestResult, BogieTestError> {
     settings.check().map_err(BogieTestError::BadInput)?;
     let set = |vehicle: &mut dyn HuntingVehicle, name: &str, value: f64| {
@@ -227,35 +281,29 @@ pub fn run_bogie_test(
     let started = std::time::Instant::now();
     let end = 1.25 * settings.period_s;
     let mut record = Recorder::every(RECORD_INTERVAL);
-    let solver = Park::new(vehicle.solver_options())
-        .integrate_with(vehicle, 0.0, end, &mut y, &mut record, |t, _| progress(t))
-        .map_err(BogieTestError::Solver)?;
-    let wall_time_s = started.elapsed().as_secs_f64();
-    let output = |name: &str| {
-        record.output(name).map(<[f64]>::to_vec).ok_or_else(|| {
-            BogieTestError::BadInput(format!(
-                "the model has no output {name}: it is not a wagon of models/wagon.model, whose bogies have the test stand"
-            ))
-        })
-    };
-    let state = |name: &str| {
-        record
-            .state_by_name(name)
-            .map(<[f64]>::to_vec)
-            .ok_or_else(|| BogieTestError::BadInput(format!("the model has no state {name}")))
-    };
-    let (angle, moment) = match test {
-        BogieTest::Warp => (
-            output("front.warp_angle")?,
-            output("front.stand.warp_moment")?,
-        ),
-        BogieTest::Rotation => {
-            let bolster = state("front.bolster.rz")?;
-            let car_body = state("car_body.rz")?;
-            let angle = bolster.iter().zip(&car_body).map(|(b, c)| b - c).collect();
-            (angle, output("front.stand.rotation_moment")?)
+    let solver = match Park::new(vehicle.solver_options()).integrate_until(
+        vehicle,
+        0.0,
+        end,
+        &mut y,
+        &mut record,
+        |t, _| go_on(t),
+    ) {
+        Ok(solver) => solver,
+        Err(SolveError::Stopped(stop)) if stop.reason == StopReason::Interrupted => {
+            let (angle, moment) = recorded_loop(&record, test)?;
+            return Err(BogieTestError::Interrupted(Box::new(PartialLoop {
+                stopped_at_s: stop.t,
+                time: record.times().to_vec(),
+                angle,
+                moment,
+            })));
         }
+        Err(e) => return Err(BogieTestError::Solver(e)),
     };
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let output = |name: &str| recorded_output(&record, name);
+    let (angle, moment) = recorded_loop(&record, test)?;
     let time = record.times().to_vec();
     let slips = CONTACT_GROUPS
         .iter()

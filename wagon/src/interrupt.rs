@@ -1,8 +1,9 @@
-//! Ctrl-C (SIGINT) on a run that honours it (`wagon hunting`, `sweep`,
-//! `critical-speed`): the first asks the run to stop after its current step and keep
-//! what it has computed; a second ends the program at once. Commands that
-//! do not install it keep the default (end at once; they write their
-//! results only at the end, so nothing half-written is left).
+//! Ctrl-C (SIGINT) on a long run (`wagon hunting`, `sweep`, `critical-speed`,
+//! `compare`, `stability`, `bogie-test`, `rig-study`): the first asks the run
+//! to stop after its current step and keep what it has computed; a second
+//! ends the program at once. The short commands keep the default (end at
+//! once; they write their results only at the end, so nothing half-written
+//! is left).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

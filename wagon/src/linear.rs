@@ -158,6 +158,11 @@ pub struct SpeedModes {
 
 /// A root locus over speeds.
 pub struct StabilityScan {
+    /// The speeds scanned, ascending: all that were asked for unless the
+    /// scan was stopped (`go_on`).
+    pub speeds: Vec<f64>,
+    /// The speeds asked for that a stop left out.
+    pub not_run: Vec<f64>,
     /// The oscillatory modes (damped frequency above zero).
     pub locus: Locus,
     pub at_speed: Vec<SpeedModes>,
@@ -167,7 +172,9 @@ pub struct StabilityScan {
 
 /// The wagon's modes at each of `speeds` (ascending), linearised about the
 /// state settled at the first speed, in parallel over speeds; each worker
-/// builds its own simulator with `build`. `progress(done)` after each speed.
+/// builds its own simulator with `build`. `progress(done)` after each speed;
+/// a speed is not started once `go_on()` is false (Ctrl-C), and the scan
+/// holds the speeds finished by then.
 /// The locus follows the oscillatory modes (its first crossing is the
 /// linear critical speed, a Hopf bifurcation); divergences are listed per
 /// speed apart.
@@ -176,15 +183,19 @@ pub fn stability_scan(
     speeds: &[f64],
     friction: FrictionLinearisation,
     progress: &(dyn Fn(usize) + Sync),
+    go_on: &(dyn Fn() -> bool + Sync),
 ) -> Result<StabilityScan, LinearStudyError> {
     let mut first = build().map_err(LinearStudyError::Analysis)?;
     let y = settled_state(first.as_mut(), speeds[0])?;
     let weights = kinetic_weights(first.as_ref());
     let state_names = (0..first.n_states()).map(|i| first.state_name(i)).collect();
     let done = AtomicUsize::new(0);
-    let scanned: Vec<(Vec<Mode>, SpeedModes)> = speeds
+    let scanned: Vec<Option<(Vec<Mode>, SpeedModes)>> = speeds
         .par_iter()
         .map(|&speed| {
+            if !go_on() {
+                return Ok(None);
+            }
             let mut vehicle = build().map_err(LinearStudyError::Analysis)?;
             on_smooth_track(vehicle.as_mut(), speed);
             let residual = equilibrium_residual(vehicle.as_mut(), &y);
@@ -204,12 +215,22 @@ pub fn stability_scan(
                 divergent,
                 residual,
             };
-            Ok((oscillating, rest))
+            Ok(Some((oscillating, rest)))
         })
         .collect::<Result<_, LinearStudyError>>()?;
-    let (oscillating, at_speed): (Vec<Vec<Mode>>, Vec<SpeedModes>) = scanned.into_iter().unzip();
-    let locus = Locus::new(speeds.to_vec(), oscillating, &weights);
+    let not_run = speeds
+        .iter()
+        .zip(&scanned)
+        .filter(|(_, s)| s.is_none())
+        .map(|(&v, _)| v)
+        .collect();
+    let (oscillating, at_speed): (Vec<Vec<Mode>>, Vec<SpeedModes>) =
+        scanned.into_iter().flatten().unzip();
+    let speeds: Vec<f64> = at_speed.iter().map(|s| s.speed).collect();
+    let locus = Locus::new(speeds.clone(), oscillating, &weights);
     Ok(StabilityScan {
+        speeds,
+        not_run,
         locus,
         at_speed,
         weights,

@@ -19,7 +19,7 @@ fn run(test: BogieTest, set: &[(&str, f64)]) -> BogieTestResult {
     for (name, value) in set {
         wagon.set_parameter(name, *value).unwrap();
     }
-    run_bogie_test(wagon.as_mut(), test, &settings(), |_| {}).unwrap()
+    run_bogie_test(wagon.as_mut(), test, &settings(), |_| true).unwrap()
 }
 
 /// Centre plate: four face points at radius r = 0.14 m share half the car

@@ -1,7 +1,8 @@
 //! Ctrl-C (SIGINT) stops a long run cleanly and keeps what it computed:
 //! `wagon hunting` writes its record up to the last step with
 //! `"status": "interrupted"` and exits 130; `wagon sweep` keeps its
-//! finished cases, exits 130, and the same command goes on from there.
+//! finished cases, exits 130, and the same command goes on from there;
+//! `bogie-test`, `stability` and `compare` keep what they finished.
 
 mod common;
 use common::{read_json, stderr, sweep_case_files};
@@ -136,5 +137,119 @@ fn ctrl_c_stops_a_ramp_down_keeping_the_ramp_so_far() {
     assert_eq!(summary["status"], "interrupted");
     let ramp = fs::read_to_string(out.join("ramp.csv")).unwrap();
     assert!(ramp.lines().count() > 2, "{ramp}");
+    let _ = fs::remove_dir_all(&out);
+}
+
+#[test]
+fn ctrl_c_stops_a_bogie_test_keeping_the_loop_so_far() {
+    let out = scratch("bogie");
+    let child = spawn(&["bogie-test", "warp", "--out", out.to_str().unwrap()]);
+    wait_for(|| out.exists());
+    std::thread::sleep(Duration::from_millis(3000));
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("the loop so far"), "{e}");
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    let at = summary["stopped_at_s"].as_f64().unwrap();
+    assert!((0.0..25.0).contains(&at), "{at}");
+    let rows = summary["recorded_rows"].as_u64().unwrap() as usize;
+    let csv = fs::read_to_string(out.join("loop.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        rows + 1,
+        "a header and the recorded rows"
+    );
+    assert!(!out.join("loop.png").exists());
+    let _ = fs::remove_dir_all(&out);
+}
+
+#[test]
+fn ctrl_c_stops_a_stability_scan_keeping_the_speeds_finished() {
+    let out = scratch("stability");
+    let child = spawn(&[
+        "stability",
+        "--speeds",
+        "5..40:0.25",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    wait_for(|| out.exists());
+    std::thread::sleep(Duration::from_millis(8000));
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("speeds finished"), "{e}");
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    let speeds = |key: &str| -> Vec<f64> {
+        summary[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let (run, not_run) = (speeds("speeds_m_per_s"), speeds("speeds_not_run_m_per_s"));
+    assert!(
+        !run.is_empty() && !not_run.is_empty(),
+        "{run:?} {not_run:?}"
+    );
+    assert!(run.windows(2).all(|w| w[0] < w[1]));
+    let mut all: Vec<f64> = run.iter().chain(&not_run).copied().collect();
+    all.sort_by(f64::total_cmp);
+    let asked: Vec<f64> = (0..=140).map(|k| 5.0 + 0.25 * k as f64).collect();
+    assert_eq!(
+        all, asked,
+        "every speed asked for is run or listed as not run"
+    );
+    // The eigenvalue table holds the finished speeds only.
+    let table = fs::read_to_string(out.join("eigenvalues.csv")).unwrap();
+    for line in table.lines().skip(1) {
+        let v: f64 = line.split(',').next().unwrap().parse().unwrap();
+        assert!(run.contains(&v), "{v}");
+    }
+    let _ = fs::remove_dir_all(&out);
+}
+
+#[test]
+fn ctrl_c_in_a_comparison_keeps_the_side_by_side_runs_and_the_thresholds_go_on() {
+    let out = scratch("compare");
+    let args = [
+        "compare",
+        "--models",
+        "empty,loaded",
+        "--duration",
+        "0.3s",
+        "--threshold-speeds",
+        "22",
+        "--disturbances",
+        "3..6:1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let child = spawn(&args);
+    wait_for(|| out.join("sweep-empty").exists());
+    std::thread::sleep(Duration::from_millis(300));
+    interrupt(&child);
+    let done = child.wait_with_output().unwrap();
+    let e = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{e}");
+    assert!(e.contains("goes on with the thresholds"), "{e}");
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "interrupted");
+    assert_eq!(summary["runs"].as_array().unwrap().len(), 2);
+    assert!(out.join("compare.csv").exists());
+    let again = Command::new(env!("CARGO_BIN_EXE_wagon"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(again.status.success(), "{}", stderr(&again));
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["thresholds"].as_array().unwrap().len(), 2);
     let _ = fs::remove_dir_all(&out);
 }

@@ -53,7 +53,7 @@ pub fn rigid_contact(geometry: &ContactGeometry, y: f64) -> Result<WheelsetPose,
         (f1, gap) = difference(r1)?;
     }
     if !(f1.abs() < 1e-9) {
-        return Err(ContactError(format!(
+        return Err(ContactError::new(format!(
             "no rigid contact found at y = {:.2} mm (gap difference {:.3e} m)",
             y * 1e3,
             f1
@@ -116,7 +116,7 @@ pub fn static_penetration(
         .as_slice()
         .iter()
         .max_by(|a, b| a.penetration.total_cmp(&b.penetration))
-        .ok_or_else(|| ContactError("no contact of the centred wheelset".into()))?;
+        .ok_or_else(|| ContactError::new("no contact of the centred wheelset"))?;
     let (_, delta) =
         element
             .hertz()
@@ -222,7 +222,7 @@ pub fn contact_table_to_edge(
     virtual_penetration: f64,
 ) -> Result<ContactTable, ContactError> {
     if steps == 0 || !(y_max > 0.0) || !(virtual_penetration > 0.0) {
-        return Err(ContactError(format!(
+        return Err(ContactError::new(format!(
             "contact table needs y_max > 0, steps > 0 and a positive virtual penetration \
              (got {y_max} m, {steps}, {virtual_penetration} m)"
         )));
@@ -262,7 +262,7 @@ pub fn contact_table_to_edge(
     let (mut down, below) = walk(&mut (0..first_up).rev())?;
     if up.is_empty() || down.len() + up.len() < 2 {
         return Err(
-            reason.unwrap_or_else(|| ContactError("the wheelset has no contact at y = 0".into()))
+            reason.unwrap_or_else(|| ContactError::new("the wheelset has no contact at y = 0"))
         );
     }
     down.reverse();
@@ -288,14 +288,12 @@ impl DeltaR {
     /// From samples with strictly increasing `lateral`.
     pub fn new(lateral: Vec<f64>, delta_r: Vec<f64>) -> Result<Self, ContactError> {
         if lateral.len() < 2 || lateral.len() != delta_r.len() {
-            return Err(ContactError(
-                "Delta r needs at least two (y, Delta r) samples".into(),
+            return Err(ContactError::new(
+                "Delta r needs at least two (y, Delta r) samples",
             ));
         }
         if lateral.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err(ContactError(
-                "Delta r samples must have increasing y".into(),
-            ));
+            return Err(ContactError::new("Delta r samples must have increasing y"));
         }
         Ok(Self { lateral, delta_r })
     }
@@ -321,7 +319,7 @@ impl DeltaR {
 
     fn check_amplitude(&self, amplitude: f64) -> Result<(), ContactError> {
         if !(amplitude > 0.0 && amplitude <= self.max_amplitude() + 1e-12) {
-            return Err(ContactError(format!(
+            return Err(ContactError::new(format!(
                 "amplitude {:.2} mm is outside the table (0 .. {:.2} mm)",
                 amplitude * 1e3,
                 self.max_amplitude() * 1e3

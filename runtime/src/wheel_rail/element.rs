@@ -223,10 +223,11 @@ impl WheelRailElement {
         ];
         for (name, v, ok) in checks {
             if !(v.is_finite() && ok) {
-                return Err(ContactError(format!("{name} {v} is not valid")));
+                return Err(ContactError::new(format!("{name} {v} is not valid")));
             }
         }
-        let geometry = ContactGeometry::new(wheel, rail, layout).map_err(|e| ContactError(e.0))?;
+        let geometry =
+            ContactGeometry::new(wheel, rail, layout).map_err(|e| ContactError::new(e.0))?;
         Ok(Self {
             geometry,
             hertz: Hertz::new(params.shear_modulus, params.poisson_ratio),
@@ -271,7 +272,7 @@ impl WheelRailElement {
             .chain(state.velocity.iter())
             .find(|v| !v.is_finite())
         {
-            return Err(ContactError(format!(
+            return Err(ContactError::new(format!(
                 "wheelset state holds a non-finite value {v}"
             )));
         }
@@ -289,7 +290,7 @@ impl WheelRailElement {
             let sign = side.sign();
             for c in contacts.as_slice() {
                 if c.penetration > MAX_PENETRATION {
-                    return Err(ContactError(format!(
+                    return Err(ContactError::new(format!(
                         "{side:?} wheel penetrates its rail by {:.2} mm (more than {} mm): \
                          the wheelset is inside the rail; start from a pose in contact \
                          (conicity::rigid_contact)",
@@ -432,7 +433,7 @@ impl WheelRailElement {
 
     fn check_speed(input: &TrackInput) -> Result<(), ContactError> {
         if !(input.speed.is_finite() && input.speed >= MIN_SPEED) {
-            return Err(ContactError(format!(
+            return Err(ContactError::new(format!(
                 "forward speed {} m/s: the wheel/rail element needs V >= {MIN_SPEED} m/s \
                  (creepages are divided by V)",
                 input.speed
@@ -445,8 +446,8 @@ impl WheelRailElement {
             input.right.vertical,
         ];
         if offsets.iter().any(|v| !v.is_finite()) {
-            return Err(ContactError(
-                "track irregularity holds a non-finite rail offset".into(),
+            return Err(ContactError::new(
+                "track irregularity holds a non-finite rail offset",
             ));
         }
         Ok(())

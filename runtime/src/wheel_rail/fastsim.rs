@@ -66,7 +66,7 @@ impl FastsimGrid {
     pub fn new(longitudinal: usize, lateral: usize) -> Result<Self, ContactError> {
         for (name, n) in [("longitudinal", longitudinal), ("lateral", lateral)] {
             if n == 0 || n > MAX_CELLS {
-                return Err(ContactError(format!(
+                return Err(ContactError::new(format!(
                     "FASTSIM {name} cell count {n} must be 1..{MAX_CELLS}"
                 )));
             }

@@ -41,27 +41,55 @@ const MAX_CANDIDATES: usize = 8;
 
 /// A contact-evaluation error (pose outside the profiles, bad input).
 #[derive(Clone, Debug, PartialEq)]
-pub struct ContactError(pub String);
+pub struct ContactError {
+    kind: ContactErrorKind,
+    message: String,
+}
+
+/// What kind of end a contact evaluation came to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactErrorKind {
+    /// The wheel touches the rail at the end of a profile: contact ends
+    /// there (a table stops at it), not a fault of the inputs.
+    LeftTheRail,
+    /// Anything else: bad input, a pose the profiles cannot evaluate.
+    Invalid,
+}
+
+impl ContactError {
+    /// An error of kind [`ContactErrorKind::Invalid`].
+    pub fn new(message: impl Into<String>) -> Self {
+        ContactError {
+            kind: ContactErrorKind::Invalid,
+            message: message.into(),
+        }
+    }
+
+    /// The wheel has run off the profiles; `message` says where.
+    pub fn left_the_rail(message: impl Into<String>) -> Self {
+        ContactError {
+            kind: ContactErrorKind::LeftTheRail,
+            message: message.into(),
+        }
+    }
+
+    pub fn kind(&self) -> ContactErrorKind {
+        self.kind
+    }
+
+    /// Whether contact ended at the end of a profile ([`ContactErrorKind::LeftTheRail`]).
+    pub fn wheel_left_the_rail(&self) -> bool {
+        self.kind == ContactErrorKind::LeftTheRail
+    }
+}
 
 impl fmt::Display for ContactError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        f.write_str(&self.message)
     }
 }
 
 impl std::error::Error for ContactError {}
-
-/// How a contact search ends when the wheel has run off the profiles: the
-/// closing words of its [`ContactError`].
-const LEFT_THE_RAIL: &str = "the wheel has left the rail";
-
-impl ContactError {
-    /// The wheel touches the rail at the end of a profile: contact ends
-    /// there (a table stops at it), not a fault of the inputs.
-    pub fn wheel_left_the_rail(&self) -> bool {
-        self.0.ends_with(LEFT_THE_RAIL)
-    }
-}
 
 /// Track and wheelset dimensions (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -399,10 +427,10 @@ impl ContactGeometry {
             let at_edge = (!g_prev.is_finite() && s - lo < 1e-9 && p.d1 > 0.0)
                 || (!g_next.is_finite() && hi - s < 1e-9 && p.d1 < 0.0);
             if at_edge {
-                return Err(ContactError(format!(
+                return Err(ContactError::left_the_rail(format!(
                     "{:?} wheel touches the rail at the edge of the wheel profile or rail \
                      head (s = {:.1} mm, wheelset y = {:.1} mm, roll = {:.4} rad): \
-                     {LEFT_THE_RAIL}",
+                     the wheel has left the rail",
                     side,
                     s * 1e3,
                     pose.lateral * 1e3,
@@ -498,7 +526,7 @@ impl ContactGeometry {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((0, f64::INFINITY));
         if !g.is_finite() {
-            return Err(ContactError(format!(
+            return Err(ContactError::new(format!(
                 "{side:?} wheel is not above its rail (wheelset y = {:.1} mm)",
                 pose.lateral * 1e3
             )));

@@ -29,7 +29,7 @@ pub struct KalkerTable {
 impl KalkerTable {
     pub fn new(nu: f64) -> Result<Self, ContactError> {
         if !(0.0..=0.5).contains(&nu) {
-            return Err(ContactError(format!(
+            return Err(ContactError::new(format!(
                 "Poisson ratio {nu} is outside Kalker's table (0 .. 0.5)"
             )));
         }
@@ -46,7 +46,8 @@ impl KalkerTable {
                 continue;
             }
             let fields: Vec<&str> = line.split(',').collect();
-            let bad = || ContactError(format!("kalker_coefficients.csv line {}: '{line}'", i + 1));
+            let bad =
+                || ContactError::new(format!("kalker_coefficients.csv line {}: '{line}'", i + 1));
             if fields.len() < 11 {
                 return Err(bad());
             }

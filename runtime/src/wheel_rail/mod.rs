@@ -26,7 +26,9 @@ pub use creepage::WheelsetState;
 pub use element::{
     ContactOutput, ContactParameters, CreepLaw, PatchOutput, TrackInput, WheelRailElement, Wrench,
 };
-pub use geometry::{ContactError, ContactGeometry, RailOffset, Side, TrackLayout, WheelsetPose};
+pub use geometry::{
+    ContactError, ContactErrorKind, ContactGeometry, RailOffset, Side, TrackLayout, WheelsetPose,
+};
 pub use import::{read_rail, read_wheel, ProfileFormat};
 pub use profile::{ProfileError, RailProfile, WheelProfile};
 pub use s1002::s1002;

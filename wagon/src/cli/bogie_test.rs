@@ -47,8 +47,22 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
+/// summary.json of a test stopped by Ctrl-C: loop.csv holds the loop so far.
+#[derive(Serialize)]
+struct InterruptedSummary<'a> {
+    status: &'static str,
+    model: &'a str,
+    backend: &'static str,
+    test: BogieTest,
+    stand: &'a StandSettings,
+    stopped_at_s: f64,
+    recorded_rows: usize,
+}
+
 #[derive(Serialize)]
 struct Summary<'a> {
+    /// `completed` (an interrupted test writes [`InterruptedSummary`]).
+    status: &'static str,
     model: &'a str,
     /// How the model's programs ran: `compiled`, `jit` or `interpreter`.
     backend: &'static str,
@@ -78,6 +92,7 @@ impl From<BogieTestError> for CliError {
             BogieTestError::Solver(_) | BogieTestError::Failed(_) => {
                 CliError::Failed(e.to_string())
             }
+            BogieTestError::Interrupted(_) => CliError::Interrupted(e.to_string()),
         }
     }
 }
@@ -122,11 +137,55 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from(format!("out/bogie-test-{name}")));
     let out = OutputDir::create(&out)?;
     let mut progress = Progress::new(&format!("bogie-test {name}"), 1.25 * settings.period_s);
+    crate::interrupt::install();
     let result = run_bogie_test(wagon.as_mut(), args.test, &settings, |t| {
-        progress.set_time(t)
+        progress.set_time(t);
+        !crate::interrupt::requested()
     });
     progress.finish();
-    let result = result?;
+    let result = match result {
+        Err(BogieTestError::Interrupted(partial)) => {
+            out.write_csv(
+                "loop.csv",
+                &[
+                    Column {
+                        name: "time",
+                        unit: "s",
+                        values: &partial.time,
+                    },
+                    Column {
+                        name: "angle",
+                        unit: "rad",
+                        values: &partial.angle,
+                    },
+                    Column {
+                        name: "moment",
+                        unit: "N m",
+                        values: &partial.moment,
+                    },
+                ],
+            )?;
+            out.write_json(
+                "summary.json",
+                &InterruptedSummary {
+                    status: "interrupted",
+                    model: entry.name,
+                    backend: entry.backend(),
+                    test: args.test,
+                    stand: &settings,
+                    stopped_at_s: partial.stopped_at_s,
+                    recorded_rows: partial.time.len(),
+                },
+            )?;
+            return Err(CliError::Interrupted(format!(
+                "interrupted at t = {:.2} s of {:.2} s: the loop so far is in {}",
+                partial.stopped_at_s,
+                1.25 * settings.period_s,
+                out.path().join("loop.csv").display()
+            )));
+        }
+        other => other?,
+    };
     let mrad: Vec<f64> = result.angle.iter().map(|a| a * 1e3).collect();
     let knm: Vec<f64> = result.moment.iter().map(|m| m * 1e-3).collect();
     let mut columns = vec![
@@ -184,6 +243,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.write_json(
         "summary.json",
         &Summary {
+            status: "completed",
             model: entry.name,
             backend: entry.backend(),
             test: args.test,

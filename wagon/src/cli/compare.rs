@@ -61,6 +61,9 @@ struct ModelThresholds {
 
 #[derive(Serialize)]
 struct Summary<'a> {
+    /// `completed`, or `interrupted` (Ctrl-C during the thresholds: the
+    /// side-by-side runs and the thresholds finished by then).
+    status: &'static str,
     case: &'a HuntingCase,
     reference: &'a str,
     runs: &'a [ModelRun],
@@ -123,13 +126,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         args.models.join(", "),
         rayon::current_num_threads().min(entries.len())
     );
+    crate::interrupt::install();
     let results: Vec<Result<hunting::HuntingResult, CliError>> = entries
         .par_iter()
         .map(|entry| {
             let mut wagon = entry.build().map_err(CliError::Failed)?;
             args.parameters.apply(entry, wagon.as_mut())?;
-            hunting::run_hunting(wagon.as_mut(), &case, onset, |_| {})
-                .map_err(|e| CliError::Failed(format!("model {}: {e}", entry.name)))
+            hunting::run_hunting(wagon.as_mut(), &case, onset, |_| {}).map_err(|e| match e {
+                hunting::HuntingError::Failed(run) if run.interrupted() => {
+                    CliError::Interrupted(format!(
+                        "interrupted: model {} stopped at t = {:.2} s; nothing compared, \
+                         nothing written",
+                        entry.name,
+                        run.stopped_at().unwrap_or_default()
+                    ))
+                }
+                e => CliError::Failed(format!("model {}: {e}", entry.name)),
+            })
         })
         .collect();
     let results: Vec<hunting::HuntingResult> = results.into_iter().collect::<Result<_, _>>()?;
@@ -147,11 +160,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         .collect();
     write_table(&out, &runs)?;
     plot_overlays(&out, &args.models, &results)?;
+    let summary = |status, thresholds: &[ModelThresholds]| {
+        out.write_json(
+            "summary.json",
+            &Summary {
+                status,
+                case: &case,
+                reference: &args.models[0],
+                runs: &runs,
+                thresholds,
+            },
+        )
+    };
     let mut model_thresholds = Vec::new();
     if let Some(speeds) = &args.threshold_speeds {
         for m in &args.models {
             let dir = args.out.join(format!("sweep-{m}"));
-            sweep::run(&sweep::Args {
+            let swept = sweep::run(&sweep::Args {
                 speeds: speeds.clone(),
                 disturbances: args.disturbances.clone(),
                 duration: args.hunting.duration,
@@ -165,7 +190,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     set: args.parameters.set.clone(),
                 },
                 out: dir.clone(),
-            })?;
+            });
+            if let Err(CliError::Interrupted(why)) = swept {
+                summary("interrupted", &model_thresholds)?;
+                return Err(CliError::Interrupted(format!(
+                    "{why}\nthe side-by-side runs are in {}; the same command goes on with the thresholds",
+                    out.path().display()
+                )));
+            }
+            swept?;
             let settings = SweepDir::read_settings(&dir).map_err(CliError::Failed)?;
             let opened = SweepDir::open(&dir, &settings).map_err(CliError::Failed)?;
             let records = opened.collect().map_err(CliError::Failed)?.finished;
@@ -176,15 +209,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         write_thresholds(&out, &model_thresholds)?;
     }
-    out.write_json(
-        "summary.json",
-        &Summary {
-            case: &case,
-            reference: &args.models[0],
-            runs: &runs,
-            thresholds: &model_thresholds,
-        },
-    )?;
+    summary("completed", &model_thresholds)?;
     print_table(&runs);
     for t in &model_thresholds {
         for th in &t.thresholds {

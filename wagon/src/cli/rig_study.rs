@@ -82,8 +82,12 @@ struct Check {
 
 #[derive(Serialize)]
 struct Study {
+    /// `completed`, or `interrupted` (Ctrl-C: the finished cases only, no checks).
+    status: &'static str,
     cases: Vec<StudyCase>,
     checks: Vec<Check>,
+    /// Cases not run or stopped by the interruption.
+    not_finished: Vec<String>,
 }
 
 fn last_cycle_force(r: &RigResult) -> &[f64] {
@@ -282,17 +286,64 @@ pub fn run_study(args: &StudyArgs) -> Result<(), CliError> {
         RigCase::new(Direction::Lateral, Load::Loaded),
     ));
     eprintln!("rig-study: {} runs", cases.len());
-    let results: Vec<RigResult> = cases
+    crate::interrupt::install();
+    let runs: Vec<Result<RigResult, RigError>> = cases
         .par_iter()
         .map(|(name, case)| {
-            let r = rig::run(case, |_| {})?;
+            let go_on = |_| !crate::interrupt::requested();
+            let r = rig::run_until(case, &rig::solver_options(), go_on)?;
             eprintln!(
                 "  {name}: {} steps, {:.2} s",
                 r.summary.solver.steps, r.summary.wall_time
             );
             Ok(r)
         })
-        .collect::<Result<_, RigError>>()?;
+        .collect();
+    let mut finished = Vec::new();
+    let mut not_finished = Vec::new();
+    for ((name, _), run) in cases.iter().zip(runs) {
+        match run {
+            Ok(r) => finished.push((name.clone(), r)),
+            Err(e) if e.interrupted() => not_finished.push(name.clone()),
+            Err(e) => return Err(e.into()),
+        }
+    }
+    let study_case = |name: &str, r: &RigResult, stiffest: Option<&RigResult>| StudyCase {
+        name: name.to_string(),
+        case: r.case.clone(),
+        difference_from_stiffest: stiffest.map(|s| difference(r, s)),
+        ringing: ringing(r),
+        whole_cycle_ripple: whole_cycle_ripple(r),
+        dissipated_energy_per_cycle: r.summary.dissipated_energy_per_cycle,
+        force_min: r.summary.force_min,
+        force_max: r.summary.force_max,
+        lateral_force_min: r.summary.lateral_force_min,
+        lateral_force_max: r.summary.lateral_force_max,
+        mean_step: r.summary.solver.h_mean,
+        steps: r.summary.solver.steps,
+        wall_time: r.summary.wall_time,
+    };
+    if !not_finished.is_empty() {
+        // Ctrl-C: keep the finished cases; the checks compare cases, so
+        // they wait for a whole study.
+        let study = Study {
+            status: "interrupted",
+            cases: finished
+                .iter()
+                .map(|(name, r)| study_case(name, r, None))
+                .collect(),
+            checks: Vec::new(),
+            not_finished,
+        };
+        out.write_json("study.json", &study)?;
+        return Err(CliError::Interrupted(format!(
+            "interrupted: {} of {} rig runs finished, kept in {}; run the study again for the checks",
+            study.cases.len(),
+            cases.len(),
+            out.path().join("study.json").display()
+        )));
+    }
+    let results: Vec<RigResult> = finished.into_iter().map(|(_, r)| r).collect();
     let find = |kc: f64, zeta: f64| {
         results
             .iter()
@@ -315,22 +366,9 @@ pub fn run_study(args: &StudyArgs) -> Result<(), CliError> {
     let study_cases: Vec<StudyCase> = cases
         .iter()
         .zip(&results)
-        .map(|((name, case), r)| StudyCase {
-            name: name.clone(),
-            case: case.clone(),
-            difference_from_stiffest: (case.direction == Direction::Vertical
-                && case.load == Load::Empty)
-                .then(|| difference(r, find(STUDY_KC[2], case.zeta))),
-            ringing: ringing(r),
-            whole_cycle_ripple: whole_cycle_ripple(r),
-            dissipated_energy_per_cycle: r.summary.dissipated_energy_per_cycle,
-            force_min: r.summary.force_min,
-            force_max: r.summary.force_max,
-            lateral_force_min: r.summary.lateral_force_min,
-            lateral_force_max: r.summary.lateral_force_max,
-            mean_step: r.summary.solver.h_mean,
-            steps: r.summary.solver.steps,
-            wall_time: r.summary.wall_time,
+        .map(|((name, case), r)| {
+            let kc_case = case.direction == Direction::Vertical && case.load == Load::Empty;
+            study_case(name, r, kc_case.then(|| find(STUDY_KC[2], case.zeta)))
         })
         .collect();
     let mut checks = Vec::new();
@@ -430,8 +468,10 @@ pub fn run_study(args: &StudyArgs) -> Result<(), CliError> {
         "_lateral_empty_loaded",
     )?;
     let study = Study {
+        status: "completed",
         cases: study_cases,
         checks,
+        not_finished: Vec::new(),
     };
     out.write_json("study.json", &study)?;
     for c in &study.checks {

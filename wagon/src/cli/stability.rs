@@ -64,11 +64,15 @@ struct BranchRecord {
 
 #[derive(Serialize)]
 struct Summary<'a> {
+    /// `completed`, or `interrupted` (Ctrl-C: the speeds finished by then).
+    status: &'static str,
     model: &'a str,
     cargo_kg: f64,
     friction: &'static str,
     linearised_about: &'static str,
     speeds_m_per_s: &'a [f64],
+    /// Speeds asked for that an interruption left out.
+    speeds_not_run_m_per_s: &'a [f64],
     parameters: Vec<Parameter>,
     /// The lowest speed where a mode's real part turns positive (linear
     /// between the scan's speeds) and its damping ratio falls below
@@ -129,11 +133,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         bar.set_style(style.progress_chars("=> "));
     }
     let started = Instant::now();
-    let scan = stability_scan(&build, &speeds, friction, &|done| {
-        bar.set_position(done as u64)
-    });
+    crate::interrupt::install();
+    let scan = stability_scan(
+        &build,
+        &speeds,
+        friction,
+        &|done| bar.set_position(done as u64),
+        &|| !crate::interrupt::requested(),
+    );
     bar.finish_and_clear();
     let scan = scan?;
+    if scan.speeds.is_empty() {
+        return Err(CliError::Interrupted(
+            "interrupted before the first speed was finished; nothing written".into(),
+        ));
+    }
+    let interrupted = !scan.not_run.is_empty();
+    let speeds = &scan.speeds;
     let wall_time_s = started.elapsed().as_secs_f64();
     let locus = &scan.locus;
 
@@ -291,12 +307,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     out.write_json(
         "summary.json",
         &Summary {
+            status: if interrupted {
+                "interrupted"
+            } else {
+                "completed"
+            },
             model: entry.name,
             cargo_kg: args.wagon.load,
             friction: friction_description(friction),
             linearised_about: "the wagon settled on straight smooth track at the first speed \
                                (the static equilibrium, the steady state at every speed)",
-            speeds_m_per_s: &speeds,
+            speeds_m_per_s: speeds,
+            speeds_not_run_m_per_s: &scan.not_run,
             parameters: params,
             linear_critical_speed: critical,
             neutral_band: args.neutral_band,
@@ -372,6 +394,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     report::write(out.path(), "wagon stability")?;
+    if interrupted {
+        return Err(CliError::Interrupted(format!(
+            "interrupted: {} of {} speeds finished; their results are in {}",
+            speeds.len(),
+            speeds.len() + scan.not_run.len(),
+            out.path().display()
+        )));
+    }
     println!(
         "{} speeds in {:.1} s; results and report.html in {}",
         speeds.len(),
