@@ -1,6 +1,7 @@
 //! Quantities with unit suffixes as a person writes them ("58MN/m", "5 mm",
 //! "6.98kN s/m", "1/40") parsed into SI values, with errors that say which
-//! units fit the quantity expected. Used by the command line and model files.
+//! units fit the quantity expected. Used by the command line and model files;
+//! the symbols and their SI values are the project's one table, `model_core::units`.
 //!
 //! Grammar: a number (`5`, `-1.5e3`, or a fraction `1/40`), then an optional
 //! unit: factors separated by spaces, `*` or `·`, each an optional SI prefix
@@ -16,19 +17,11 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Dimension([i8; 4]);
 
-const LENGTH: usize = 0;
-const MASS: usize = 1;
-const TIME: usize = 2;
+/// Index of the angle's exponent in a [`Dimension`].
 const ANGLE: usize = 3;
 
 impl Dimension {
     const NONE: Dimension = Dimension([0; 4]);
-
-    fn base(index: usize) -> Dimension {
-        let mut d = [0; 4];
-        d[index] = 1;
-        Dimension(d)
-    }
 
     fn of(length: i8, mass: i8, time: i8, angle: i8) -> Dimension {
         Dimension([length, mass, time, angle])
@@ -256,64 +249,6 @@ impl fmt::Display for UnitError {
 
 impl std::error::Error for UnitError {}
 
-/// SI prefixes. "u" stands for micro where µ is awkward to type.
-const PREFIXES: [(&str, f64); 9] = [
-    ("G", 1e9),
-    ("M", 1e6),
-    ("k", 1e3),
-    ("c", 1e-2),
-    ("m", 1e-3),
-    ("u", 1e-6),
-    ("µ", 1e-6),
-    ("μ", 1e-6),
-    ("n", 1e-9),
-];
-
-/// A unit symbol: its factor to SI, dimension, and whether it takes prefixes.
-struct Unit {
-    symbol: &'static str,
-    factor: f64,
-    dimension: Dimension,
-    prefixable: bool,
-}
-
-fn units() -> [Unit; 14] {
-    let force = Dimension::of(1, 1, -2, 0);
-    let u = |symbol, factor, dimension, prefixable| Unit {
-        symbol,
-        factor,
-        dimension,
-        prefixable,
-    };
-    [
-        u("m", 1.0, Dimension::base(LENGTH), true),
-        // The gram takes prefixes, so "kg" is k + g.
-        u("g", 1e-3, Dimension::base(MASS), true),
-        u("t", 1e3, Dimension::base(MASS), false),
-        u("s", 1.0, Dimension::base(TIME), true),
-        u("min", 60.0, Dimension::base(TIME), false),
-        u("h", 3600.0, Dimension::base(TIME), false),
-        u("Hz", 1.0, Dimension::of(0, 0, -1, 0), true),
-        u("N", 1.0, force, true),
-        u("Pa", 1.0, Dimension::of(-1, 1, -2, 0), true),
-        u("J", 1.0, Dimension::of(2, 1, -2, 0), true),
-        u("W", 1.0, Dimension::of(2, 1, -3, 0), true),
-        u("rad", 1.0, Dimension::base(ANGLE), true),
-        u(
-            "deg",
-            std::f64::consts::PI / 180.0,
-            Dimension::base(ANGLE),
-            false,
-        ),
-        u(
-            "°",
-            std::f64::consts::PI / 180.0,
-            Dimension::base(ANGLE),
-            false,
-        ),
-    ]
-}
-
 /// Parses a quantity of any kind: "58MN/m" -> 5.8e7 N/m.
 pub fn parse(text: &str) -> Result<Quantity, UnitError> {
     let trimmed = text.trim();
@@ -500,20 +435,28 @@ fn parse_factors(text: &str, sign: i8) -> Result<(f64, Dimension), String> {
 /// One factor: prefix, symbol, exponent ("mm", "m2", "s^-1", "m²").
 fn parse_factor(token: &str) -> Result<(f64, Dimension, i8), String> {
     let (symbol, power) = split_exponent(token)?;
-    let units = units();
-    if let Some(u) = units.iter().find(|u| u.symbol == symbol) {
-        return Ok((u.factor, u.dimension, power));
+    if let Some(u) = model_core::units::resolve(symbol) {
+        let d = u.dim;
+        return Ok((
+            u.factor,
+            Dimension::of(d.length, d.mass, d.time, u.angle),
+            power,
+        ));
     }
-    for (prefix, scale) in PREFIXES {
-        if let Some(base) = symbol.strip_prefix(prefix) {
-            if let Some(u) = units.iter().find(|u| u.symbol == base && u.prefixable) {
-                return Ok((scale * u.factor, u.dimension, power));
-            }
-        }
-    }
+    let known: Vec<&str> = model_core::units::SYMBOLS
+        .iter()
+        .map(|u| u.symbol)
+        .filter(|s| s.is_ascii())
+        .collect();
+    let prefixes: Vec<&str> = model_core::units::PREFIXES
+        .iter()
+        .map(|(p, _)| *p)
+        .filter(|p| p.is_ascii())
+        .collect();
     Err(format!(
-        "unknown unit '{symbol}' (known: m, g, t, s, min, h, Hz, N, Pa, J, W, rad, deg, %, \
-         with prefixes G, M, k, c, m, u, n)"
+        "unknown unit '{symbol}' (known: {}, %, with prefixes {})",
+        known.join(", "),
+        prefixes.join(", ")
     ))
 }
 

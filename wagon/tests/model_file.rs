@@ -2,7 +2,8 @@
 //! interpreter: the shipped baseline's file responds as the compiled
 //! baseline does on either, the command line runs it on each backend, and
 //! a mistake in a copied file is reported as rustc reports one (file, line,
-//! column, the line, a caret) with exit 2.
+//! column, the line, a caret) with exit 2, and a sweep of the file runs in
+//! shards that merge into the whole sweep.
 
 mod common;
 
@@ -163,4 +164,50 @@ fn a_mistake_in_a_model_file_is_shown_where_it_is() {
     ]);
     assert_refused(&run, "has no parameter `speed`");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A cluster sweep ships the model file, not a binary: the file's sweep cut
+/// into two shards and merged gives the table of the same sweep run whole.
+#[test]
+fn a_model_file_sweep_in_shards_merges_into_the_whole_sweep() {
+    let base = std::env::temp_dir().join(format!("model-file-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let dir = |name: &str| base.join(name).to_str().unwrap().to_string();
+    let sweep = |out: &str, shard: &str| {
+        let run = wagon(&[
+            "sweep",
+            "--model",
+            BASELINE,
+            "--speeds",
+            "22",
+            "--disturbances",
+            "4..5:1",
+            "--duration",
+            "0.3s",
+            "--shard",
+            shard,
+            "--out",
+            out,
+        ]);
+        assert_ok(&run);
+    };
+    sweep(&dir("whole"), "0/1");
+    sweep(&dir("s0"), "0/2");
+    sweep(&dir("s1"), "1/2");
+    let merge = wagon(&[
+        "sweep",
+        "--merge",
+        &dir("s0"),
+        &dir("s1"),
+        "--out",
+        &dir("merged"),
+    ]);
+    assert_ok(&merge);
+    let table =
+        |name: &str| std::fs::read_to_string(base.join(name).join("bifurcation.csv")).unwrap();
+    assert_eq!(table("merged"), table("whole"));
+    assert_eq!(table("whole").lines().count(), 3, "a header and two cases");
+    let summary = read_json(&base.join("merged").join("summary.json"));
+    assert!(summary.to_string().contains("wagon.model"), "{summary}");
+    let _ = std::fs::remove_dir_all(&base);
 }

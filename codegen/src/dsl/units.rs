@@ -8,34 +8,16 @@ use proc_macro2::Span;
 use syn::parse::ParseStream;
 use syn::{Ident, LitInt, Token};
 
-/// Dimension of a pressure or an elastic modulus (Pa = N/m^2).
-const PRESSURE_DIM: Dim = Dim::new(1, -1, -2);
-
-/// Unit words: name, SI factor, dimension. Angles are dimensionless (rad = 1).
-const WORDS: &[(&str, f64, Dim)] = &[
-    ("m", 1.0, Dim::LENGTH),
-    ("mm", 1e-3, Dim::LENGTH),
-    ("cm", 1e-2, Dim::LENGTH),
-    ("km", 1e3, Dim::LENGTH),
-    ("kg", 1.0, Dim::MASS),
-    ("t", 1e3, Dim::MASS),
-    ("s", 1.0, Dim::TIME),
-    ("ms", 1e-3, Dim::TIME),
-    ("N", 1.0, Dim::FORCE),
-    ("kN", 1e3, Dim::FORCE),
-    ("MN", 1e6, Dim::FORCE),
-    ("Pa", 1.0, PRESSURE_DIM),
-    ("kPa", 1e3, PRESSURE_DIM),
-    ("MPa", 1e6, PRESSURE_DIM),
-    ("GPa", 1e9, PRESSURE_DIM),
-    ("Hz", 1.0, Dim::FREQUENCY),
-    ("rad", 1.0, Dim::NONE),
-    ("mrad", 1e-3, Dim::NONE),
-    ("deg", std::f64::consts::PI / 180.0, Dim::NONE),
+/// The unit spellings the model language reads, from the project's one
+/// table (`model_core::units`). A fixed list, not every prefix on every
+/// symbol, so that names such as `g` or `min` stay free for parameters.
+const WORDS: &[&str] = &[
+    "m", "mm", "cm", "km", "kg", "t", "s", "ms", "N", "kN", "MN", "Pa", "kPa", "MPa", "GPa", "Hz",
+    "rad", "mrad", "deg",
 ];
 
 /// Unit words read only after `/` (`km/h`), so that `h` stays free as a name.
-const DENOMINATOR_WORDS: &[(&str, f64, Dim)] = &[("h", 3600.0, Dim::TIME)];
+const DENOMINATOR_WORDS: &[&str] = &["h"];
 
 /// A unit as written after a number or a tuple, converted to SI.
 #[derive(Clone, Debug)]
@@ -60,11 +42,11 @@ fn word(text: &str, in_denominator: bool) -> Option<(f64, Dim)> {
     } else {
         &[]
     };
-    let (_, factor, dim) = WORDS
-        .iter()
-        .chain(denominator)
-        .find(|(n, _, _)| *n == base)?;
-    Some((factor.powi(power as i32), dim.powi(power)))
+    if !WORDS.iter().chain(denominator).any(|w| *w == base) {
+        return None;
+    }
+    let unit = model_core::units::resolve(base)?;
+    Some((unit.factor.powi(power as i32), unit.dim.powi(power)))
 }
 
 /// Whether a name would read as a unit after a number (`m`, `kN`, `s2`):
@@ -229,8 +211,12 @@ pub const RATE: Quantity = Quantity::new(
     "Hz or rad/s",
     "5.47 Hz",
 );
-pub const PRESSURE: Quantity =
-    Quantity::new(PRESSURE_DIM, "a pressure or modulus", "Pa", "206 GPa");
+pub const PRESSURE: Quantity = Quantity::new(
+    Dim::new(1, -1, -2),
+    "a pressure or modulus",
+    "Pa",
+    "206 GPa",
+);
 
 /// Quantity kinds a template parameter may declare (`template bogie(e: end, x: length)`).
 pub const KINDS: &[(&str, Quantity)] = &[
