@@ -39,18 +39,13 @@ model! {
         /// Static force of each bolster nest (empty car: 2930 kN/m x 8.13 mm).
         nest_preload: 23.81 kN,
     }
-    body side_frame_left: fixed at (0, 0.978 m, 0.480 m) {
-        marker column_front at (0.335 m + 0.2 m / 3, 0, 0.087 m) rotated (0, -90 deg, 0);
-        marker column_rear at (-0.335 m - 0.2 m / 3, 0, 0.087 m) rotated (0, 90 deg, 0);
-        marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
-        marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
-        marker nest at (0, 0, 0.071 m);
-    }
-    body side_frame_right: fixed at (0, -0.978 m, 0.480 m) {
-        marker column_front at (0.335 m + 0.2 m / 3, 0, 0.087 m) rotated (0, -90 deg, 0);
-        marker column_rear at (-0.335 m - 0.2 m / 3, 0, 0.087 m) rotated (0, 90 deg, 0);
-        marker seat_front at (0.335 m, 0, 0.087 m - 0.2 m / 3);
-        marker seat_rear at (-0.335 m, 0, 0.087 m - 0.2 m / 3);
+    // The wedges: the bogie's (models/library/friction_wedge.model, shared
+    // with the wagon), every face with the rig's contact stiffness and damping.
+    include "library/friction_wedge.model";
+    // The side frames, the right one the mirror image of the left.
+    body side_frame[s] for s in (left, right) mirrored: fixed at (0, side_frame_y, 0.480 m) {
+        marker column[e] for e in (front, rear) at (e * (wedge_x + wedge_centroid), 0, 0.087 m) rotated (0, -e * 90 deg, 0);
+        marker seat[e] for e in (front, rear) at (e * wedge_x, 0, 0.087 m - wedge_centroid);
         marker nest at (0, 0, 0.071 m);
     }
     body bolster {
@@ -63,35 +58,18 @@ model! {
         },
         // Pocket slopes through the top edge of each wedge's inclined face,
         // normal (e, 0, -1) / sqrt 2 toward the wedge.
-        marker slope_left_front at (0.335 m + 0.2 m / 3, 0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 135 deg, 0);
-        marker slope_left_rear at (-0.335 m - 0.2 m / 3, 0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -135 deg, 0);
-        marker slope_right_front at (0.335 m + 0.2 m / 3, -0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, 135 deg, 0);
-        marker slope_right_rear at (-0.335 m - 0.2 m / 3, -0.978 m, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, -135 deg, 0);
+        marker slope[s][e] for s in (left, right), e in (front, rear) at (e * (wedge_x + wedge_centroid), s * side_frame_y, 0.567 m + 0.4 m / 3 - 0.701 m) rotated (0, e * 135 deg, 0);
         // Pocket walls level with the wedge's side walls (0.07 m either side
         // of its c.g.); the 1 mm gap is the contacts' clearance.
-        marker wall_plus_left_front at (0.335 m, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
-        marker wall_minus_left_front at (0.335 m, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
-        marker wall_plus_left_rear at (-0.335 m, 1.048 m, -0.134 m) rotated (90 deg, 0, 0);
-        marker wall_minus_left_rear at (-0.335 m, 0.908 m, -0.134 m) rotated (-90 deg, 0, 0);
-        marker wall_plus_right_front at (0.335 m, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
-        marker wall_minus_right_front at (0.335 m, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
-        marker wall_plus_right_rear at (-0.335 m, -0.908 m, -0.134 m) rotated (90 deg, 0, 0);
-        marker wall_minus_right_rear at (-0.335 m, -1.048 m, -0.134 m) rotated (-90 deg, 0, 0);
-        marker nest_left at (0, 0.978 m, -0.15 m);
-        marker nest_right at (0, -0.978 m, -0.15 m);
+        marker wall_plus[s][e] for s in (left, right), e in (front, rear) at (e * wedge_x, s * side_frame_y + 0.07 m, -0.134 m) rotated (90 deg, 0, 0);
+        marker wall_minus[s][e] for s in (left, right), e in (front, rear) at (e * wedge_x, s * side_frame_y - 0.07 m, -0.134 m) rotated (-90 deg, 0, 0);
+        marker nest[s] for s in (left, right) at (0, s * side_frame_y, -0.15 m);
     }
     // Bolster nests (Table 2.2; bending 97 kN m/rad in roll, 73 in pitch).
-    spring nest_left: bushing(side_frame_left.nest -> bolster.nest_left) {
+    spring nest[s] for s in (left, right): bushing(side_frame[s].nest -> bolster.nest[s]) {
         k: (2397 kN/m, 2397 kN/m, 2930 kN/m, 97 kN m/rad, 73 kN m/rad, 25 kN m/rad),
         preload: (0, 0, nest_preload, 0, 0, 0),
     }
-    spring nest_right: bushing(side_frame_right.nest -> bolster.nest_right) {
-        k: (2397 kN/m, 2397 kN/m, 2930 kN/m, 97 kN m/rad, 73 kN m/rad, 25 kN m/rad),
-        preload: (0, 0, nest_preload, 0, 0, 0),
-    }
-    // The wedges: the bogie's (models/library/friction_wedge.model, shared
-    // with the wagon), every face with the rig's contact stiffness and damping.
-    include "library/friction_wedge.model";
     instance wedge[s][e] for s in (left, right), e in (front, rear) = friction_wedge(s, e,
         preload: wedge_preload, kc: kc, cc: 2 * zeta * sqrt(kc * 21 kg));
     output bolster_y = bolster.y;

@@ -41,24 +41,35 @@ fn wait_for(ready: impl Fn() -> bool) {
     }
 }
 
-#[test]
-fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
-    let out = scratch("hunting");
-    let child = spawn(&[
-        "hunting",
-        "--duration",
-        "60s",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    // The results folder exists once the run has started; then let it run.
-    wait_for(|| out.exists());
-    std::thread::sleep(Duration::from_millis(1500));
+/// Runs `wagon args`, waits until `ready()`, lets it run `delay` more, sends
+/// Ctrl-C, and checks that it ended with exit 130 and a message holding
+/// `says`.
+fn interrupted(args: &[&str], ready: impl Fn() -> bool, delay: Duration, says: &str) {
+    let child = spawn(args);
+    wait_for(ready);
+    std::thread::sleep(delay);
     interrupt(&child);
     let done = child.wait_with_output().unwrap();
     let e = stderr(&done);
     assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("interrupted"), "{e}");
+    assert!(e.contains(says), "{e}");
+}
+
+#[test]
+fn ctrl_c_stops_a_hunting_run_and_keeps_its_record() {
+    let out = scratch("hunting");
+    interrupted(
+        &[
+            "hunting",
+            "--duration",
+            "60s",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        || out.exists(),
+        Duration::from_millis(1500),
+        "interrupted",
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
     let at = summary["stopped_at_s"].as_f64().unwrap();
@@ -98,13 +109,12 @@ fn ctrl_c_stops_a_sweep_keeping_its_finished_cases_and_it_goes_on() {
         "--out",
         out.to_str().unwrap(),
     ];
-    let child = spawn(&args);
-    wait_for(|| case_count(&out) >= 1);
-    interrupt(&child);
-    let done = child.wait_with_output().unwrap();
-    let e = stderr(&done);
-    assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("run the same command to go on"), "{e}");
+    interrupted(
+        &args,
+        || case_count(&out) >= 1,
+        Duration::from_millis(0),
+        "run the same command to go on",
+    );
     let kept = case_count(&out);
     assert!((1..4).contains(&kept), "{kept} cases kept");
     assert!(!out.join("bifurcation.csv").exists());
@@ -125,14 +135,12 @@ fn ctrl_c_stops_a_sweep_keeping_its_finished_cases_and_it_goes_on() {
 #[test]
 fn ctrl_c_stops_a_ramp_down_keeping_the_ramp_so_far() {
     let out = scratch("critical");
-    let child = spawn(&["critical-speed", "--out", out.to_str().unwrap()]);
-    wait_for(|| out.exists());
-    std::thread::sleep(Duration::from_millis(1500));
-    interrupt(&child);
-    let done = child.wait_with_output().unwrap();
-    let e = stderr(&done);
-    assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("the ramp so far"), "{e}");
+    interrupted(
+        &["critical-speed", "--out", out.to_str().unwrap()],
+        || out.exists(),
+        Duration::from_millis(1500),
+        "the ramp so far",
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
     let ramp = fs::read_to_string(out.join("ramp.csv")).unwrap();
@@ -143,14 +151,12 @@ fn ctrl_c_stops_a_ramp_down_keeping_the_ramp_so_far() {
 #[test]
 fn ctrl_c_stops_a_bogie_test_keeping_the_loop_so_far() {
     let out = scratch("bogie");
-    let child = spawn(&["bogie-test", "warp", "--out", out.to_str().unwrap()]);
-    wait_for(|| out.exists());
-    std::thread::sleep(Duration::from_millis(3000));
-    interrupt(&child);
-    let done = child.wait_with_output().unwrap();
-    let e = stderr(&done);
-    assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("the loop so far"), "{e}");
+    interrupted(
+        &["bogie-test", "warp", "--out", out.to_str().unwrap()],
+        || out.exists(),
+        Duration::from_millis(3000),
+        "the loop so far",
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
     let at = summary["stopped_at_s"].as_f64().unwrap();
@@ -169,20 +175,18 @@ fn ctrl_c_stops_a_bogie_test_keeping_the_loop_so_far() {
 #[test]
 fn ctrl_c_stops_a_stability_scan_keeping_the_speeds_finished() {
     let out = scratch("stability");
-    let child = spawn(&[
-        "stability",
-        "--speeds",
-        "5..40:0.25",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    wait_for(|| out.exists());
-    std::thread::sleep(Duration::from_millis(8000));
-    interrupt(&child);
-    let done = child.wait_with_output().unwrap();
-    let e = stderr(&done);
-    assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("speeds finished"), "{e}");
+    interrupted(
+        &[
+            "stability",
+            "--speeds",
+            "5..40:0.25",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        || out.exists(),
+        Duration::from_millis(8000),
+        "speeds finished",
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
     let speeds = |key: &str| -> Vec<f64> {
@@ -231,14 +235,12 @@ fn ctrl_c_in_a_comparison_keeps_the_side_by_side_runs_and_the_thresholds_go_on()
         "--out",
         out.to_str().unwrap(),
     ];
-    let child = spawn(&args);
-    wait_for(|| out.join("sweep-empty").exists());
-    std::thread::sleep(Duration::from_millis(300));
-    interrupt(&child);
-    let done = child.wait_with_output().unwrap();
-    let e = stderr(&done);
-    assert_eq!(done.status.code(), Some(130), "{e}");
-    assert!(e.contains("goes on with the thresholds"), "{e}");
+    interrupted(
+        &args,
+        || out.join("sweep-empty").exists(),
+        Duration::from_millis(300),
+        "goes on with the thresholds",
+    );
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(summary["status"], "interrupted");
     assert_eq!(summary["runs"].as_array().unwrap().len(), 2);
