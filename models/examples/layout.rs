@@ -1,0 +1,40 @@
+//! How much of each of the wagon's programs the repeated-component search
+//! (`codegen::repeat`) turns into kernels, at the emitters' limit of 2000
+//! operations per kernel and without one: the figures behind
+//! docs/performance.md's note on kernels.
+//!
+//! Run: `cargo run --release -p models --example layout`
+
+use codegen::repeat::Layout;
+use runtime::ModelInfo;
+
+fn main() {
+    let wagon = codegen::compile_source(models::wagon::Wagon::SOURCE).expect("the wagon compiles");
+    let programs = [
+        ("law inputs", &wagon.law_inputs),
+        ("rhs", &wagon.rhs),
+        ("jacobian", &wagon.jacobian),
+        ("outputs", &wagon.outputs),
+    ];
+    for (name, program) in programs {
+        for max_kernel_ops in [2000, usize::MAX] {
+            let layout = Layout::of(program, max_kernel_ops);
+            let in_kernels: usize = layout
+                .kernels()
+                .iter()
+                .map(|k| k.n_ops() * k.n_instances())
+                .sum();
+            println!(
+                "{name}: {} operations, {} straight-line, {in_kernels} in {} kernels ({})",
+                program.n_ops(),
+                layout.straight_ops(program),
+                layout.kernels().len(),
+                if max_kernel_ops == usize::MAX {
+                    "kernels of any size".to_string()
+                } else {
+                    format!("kernels up to {max_kernel_ops} operations")
+                },
+            );
+        }
+    }
+}
