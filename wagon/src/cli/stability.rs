@@ -339,6 +339,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             wall_time_s,
         },
     )?;
+    if interrupted {
+        println!(
+            "interrupted scan: the figures below are over the {} speeds finished, with gaps where speeds were not run",
+            speeds.len()
+        );
+    }
     match &crossing {
         Some(c) => {
             let mode = &locus.modes[c.index][c.mode];
@@ -365,6 +371,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                 );
             }
         }
+        None if interrupted => println!(
+            "every mode damped at the {} speeds finished, between {} and {} m/s",
+            speeds.len(),
+            speeds[0],
+            speeds[speeds.len() - 1]
+        ),
         None => println!(
             "every mode damped from {} to {} m/s",
             speeds[0],
