@@ -6,7 +6,6 @@
 //! Run: `cargo run --release -p models --example layout`
 
 use codegen::repeat::Layout;
-use runtime::ModelInfo;
 
 fn main() {
     let wagon = codegen::compile_source(models::wagon::Wagon::SOURCE).expect("the wagon compiles");
