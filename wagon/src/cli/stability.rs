@@ -150,6 +150,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let interrupted = !scan.not_run.is_empty();
     let speeds = &scan.speeds;
+    // An interrupted scan's plots say so: their lines join speeds with
+    // unrun ones between them.
+    let partial = if interrupted {
+        format!(
+            ", interrupted: {} of {} speeds",
+            speeds.len(),
+            speeds.len() + scan.not_run.len()
+        )
+    } else {
+        String::new()
+    };
     let wall_time_s = started.elapsed().as_secs_f64();
     let locus = &scan.locus;
 
@@ -224,7 +235,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &out.file("root_locus.png"),
             &ScatterSpec {
                 title: &format!(
-                    "Root locus of {} ({})",
+                    "Root locus of {} ({}){partial}",
                     entry.name,
                     friction_name(args.wagon.friction)
                 ),
@@ -265,7 +276,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &out.file("damping_against_speed.png"),
             &PlotSpec {
                 title: &format!(
-                    "Least damped modes of {} ({})",
+                    "Least damped modes of {} ({}){partial}",
                     entry.name,
                     friction_name(args.wagon.friction)
                 ),
