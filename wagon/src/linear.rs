@@ -158,10 +158,8 @@ pub struct SpeedModes {
 
 /// A root locus over speeds.
 pub struct StabilityScan {
-    /// The speeds scanned, ascending: all that were asked for unless the
-    /// scan was stopped (`go_on`).
-    pub speeds: Vec<f64>,
-    /// The speeds asked for that a stop left out.
+    /// The speeds asked for that a stop (`go_on`) left out; the speeds
+    /// scanned are the locus's `parameter`.
     pub not_run: Vec<f64>,
     /// The oscillatory modes (damped frequency above zero).
     pub locus: Locus,
@@ -226,10 +224,9 @@ pub fn stability_scan(
         .collect();
     let (oscillating, at_speed): (Vec<Vec<Mode>>, Vec<SpeedModes>) =
         scanned.into_iter().flatten().unzip();
-    let speeds: Vec<f64> = at_speed.iter().map(|s| s.speed).collect();
-    let locus = Locus::new(speeds.clone(), oscillating, &weights);
+    let speeds = at_speed.iter().map(|s| s.speed).collect();
+    let locus = Locus::new(speeds, oscillating, &weights);
     Ok(StabilityScan {
-        speeds,
         not_run,
         locus,
         at_speed,

@@ -104,6 +104,27 @@ const ROTATION_METHOD: &str = "rotation: car body held in plan, wheelsets on sup
 laterally, the bolster turned by an actuator through amplitude sin(2 pi t / period); angle = bolster \
 yaw - car body yaw of the leading bogie, moment = the actuator's; X = friction moment (the moment while turning, half the loop's height at zero angle) / (wheelbase x axle load)";
 
+/// loop.csv's leading columns: time, the driven angle and its moment.
+fn loop_columns<'a>(time: &'a [f64], angle: &'a [f64], moment: &'a [f64]) -> Vec<Column<'a>> {
+    vec![
+        Column {
+            name: "time",
+            unit: "s",
+            values: time,
+        },
+        Column {
+            name: "angle",
+            unit: "rad",
+            values: angle,
+        },
+        Column {
+            name: "moment",
+            unit: "N m",
+            values: moment,
+        },
+    ]
+}
+
 pub fn run(args: &Args) -> Result<(), CliError> {
     let entry = vehicle::vehicle_on(&args.model, args.backend)
         .map_err(|e| CliError::BadInput(format!("--model: {e}")))?;
@@ -145,26 +166,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     progress.finish();
     let result = match result {
         Err(BogieTestError::Interrupted(partial)) => {
-            out.write_csv(
-                "loop.csv",
-                &[
-                    Column {
-                        name: "time",
-                        unit: "s",
-                        values: &partial.time,
-                    },
-                    Column {
-                        name: "angle",
-                        unit: "rad",
-                        values: &partial.angle,
-                    },
-                    Column {
-                        name: "moment",
-                        unit: "N m",
-                        values: &partial.moment,
-                    },
-                ],
-            )?;
+            let columns = loop_columns(&partial.time, &partial.angle, &partial.moment);
+            out.write_csv("loop.csv", &columns)?;
             out.write_json(
                 "summary.json",
                 &InterruptedSummary {
@@ -188,23 +191,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     let mrad: Vec<f64> = result.angle.iter().map(|a| a * 1e3).collect();
     let knm: Vec<f64> = result.moment.iter().map(|m| m * 1e-3).collect();
-    let mut columns = vec![
-        Column {
-            name: "time",
-            unit: "s",
-            values: &result.time,
-        },
-        Column {
-            name: "angle",
-            unit: "rad",
-            values: &result.angle,
-        },
-        Column {
-            name: "moment",
-            unit: "N m",
-            values: &result.moment,
-        },
-    ];
+    let mut columns = loop_columns(&result.time, &result.angle, &result.moment);
     let slip_names: Vec<String> = CONTACT_GROUPS
         .iter()
         .map(|(group, _)| format!("slip_{}", group.replace(' ', "_")))

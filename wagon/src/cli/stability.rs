@@ -143,13 +143,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     bar.finish_and_clear();
     let scan = scan?;
-    if scan.speeds.is_empty() {
+    if scan.locus.parameter.is_empty() {
         return Err(CliError::Interrupted(
             "interrupted before the first speed was finished; nothing written".into(),
         ));
     }
     let interrupted = !scan.not_run.is_empty();
-    let speeds = &scan.speeds;
+    let speeds = &scan.locus.parameter;
     // An interrupted scan's plots say so: their lines join speeds with
     // unrun ones between them.
     let partial = if interrupted {
