@@ -212,48 +212,54 @@ fn report() {
     let code = prettyplease::unparse(&file);
     let printed = start.elapsed();
 
-    println!(
-        "wagon-size system: {BODIES} bodies, {} points, {STATES} states",
-        n_points / 6
-    );
-    println!(
-        "  outputs: {} point positions and velocities + {} Jacobian entries",
-        n_points,
-        outputs.len() - n_points
-    );
-    println!(
-        "  nodes before CSE (as trees): {:.3e}",
-        tree_node_count(&g, &outputs)
-    );
-    println!(
-        "  nodes in the graph (hash-consed, incl. unused): {}",
-        g.len()
-    );
-    println!(
-        "  operations per evaluation (after CSE): {}",
-        program.n_ops()
-    );
-    println!("  scratch slots: {}", program.scratch_len());
     let layout = Layout::of(&program, max_ops);
     let kernel_ops: usize = layout.kernels().iter().map(|k| k.n_ops()).sum();
     let instances: usize = layout.kernels().iter().map(|k| k.n_instances()).sum();
-    let called = layout.kernel_ops_run();
-    println!(
-        "  repeated components: {} kernels of {kernel_ops} operations in all, {instances} calls ({called} operations); straight-line: {} operations",
-        layout.kernels().len(),
-        layout.straight_ops(&program)
+    // docs/results.md's table (`wagon figures --bench`), one row at a time.
+    println!("| figure | value |\n|---|---|");
+    let row = |figure: &str, value: String| println!("| {figure} | {value} |");
+    row(
+        "system",
+        format!("{BODIES} bodies, {} points, {STATES} states", n_points / 6),
     );
-    println!(
-        "  generation: graph + Jacobian {:.3} s, schedule {:.3} s, emit tokens {:.3} s, prettyplease {:.3} s, total {:.3} s",
-        built.as_secs_f64(),
-        (scheduled - built).as_secs_f64(),
-        (emitted - scheduled).as_secs_f64(),
-        (printed - emitted).as_secs_f64(),
-        printed.as_secs_f64()
+    row(
+        "outputs",
+        format!(
+            "{n_points} point positions/velocities + {} Jacobian entries",
+            outputs.len() - n_points
+        ),
     );
-    println!(
-        "  emitted code: {} lines, split at {max_ops} operations per function",
-        code.lines().count()
+    row(
+        "nodes as trees (before CSE) / shared graph nodes",
+        format!("{:.3e} / {}", tree_node_count(&g, &outputs), g.len()),
+    );
+    row(
+        "operations per evaluation after CSE",
+        format!(
+            "{} ({} scratch slots)",
+            program.n_ops(),
+            program.scratch_len()
+        ),
+    );
+    row(
+        "repeated components",
+        format!(
+            "{} kernels of {kernel_ops} operations in all, {instances} calls ({} operations evaluated); straight-line: {} operations",
+            layout.kernels().len(),
+            layout.kernel_ops_run(),
+            layout.straight_ops(&program)
+        ),
+    );
+    row(
+        "generate (graph + Jacobian, schedule, tokens, prettyplease)",
+        format!(
+            "{:.3} s ({:.3} + {:.3} + {:.3} + {:.3} s)",
+            printed.as_secs_f64(),
+            built.as_secs_f64(),
+            (scheduled - built).as_secs_f64(),
+            (emitted - scheduled).as_secs_f64(),
+            (printed - emitted).as_secs_f64()
+        ),
     );
 
     let (t, y, p) = inputs();
@@ -286,20 +292,26 @@ fn report() {
         .expect("run rustc");
     let compile = compile_start.elapsed();
     assert!(status.success(), "rustc failed on {}", source.display());
-    println!(
-        "  rustc -C opt-level=3{}{extra_flags} of the emitted code: {:.2} s",
-        if extra_flags.is_empty() { "" } else { " " },
-        compile.as_secs_f64()
+    let machine_code = machine_code_bytes(&binary).map_or("nm not installed".to_string(), |b| {
+        format!("{:.0} KB of machine code", b as f64 / 1e3)
+    });
+    row(
+        "emitted code",
+        format!(
+            "{} lines, split at {max_ops} operations per function; {machine_code}",
+            code.lines().count()
+        ),
     );
-    if let Some(bytes) = machine_code_bytes(&binary) {
-        println!(
-            "  machine code of the emitted function: {:.0} KB",
-            bytes as f64 / 1e3
-        );
-    }
-    println!(
-        "  pipeline (generate + compile): {:.2} s",
-        (printed + compile).as_secs_f64()
+    row(
+        &format!(
+            "rustc -C opt-level=3{}{extra_flags} of the emitted code",
+            if extra_flags.is_empty() { "" } else { " " }
+        ),
+        format!("{:.2} s", compile.as_secs_f64()),
+    );
+    row(
+        "generate + compile",
+        format!("{:.2} s (target < 60 s)", (printed + compile).as_secs_f64()),
     );
     let run = Command::new(&binary).output().expect("run compiled code");
     let text = String::from_utf8_lossy(&run.stdout);
@@ -312,14 +324,18 @@ fn report() {
         "compiled checksum {compiled_checksum} differs from the interpreter's {checksum}"
     );
     let interpreted_seconds = interpreted.as_secs_f64();
-    println!(
-        "  evaluation: interpreter {:.1} us, compiled {:.2} us, speed-up {:.1}x",
-        interpreted_seconds * 1e6,
-        compiled_seconds * 1e6,
-        interpreted_seconds / compiled_seconds
+    row(
+        "evaluation: interpreter / compiled",
+        format!(
+            "{:.1} us / {:.2} us: {:.1}x (target 20x)",
+            interpreted_seconds * 1e6,
+            compiled_seconds * 1e6,
+            interpreted_seconds / compiled_seconds
+        ),
     );
+    println!();
     if std::env::var_os("SCALING_KEEP").is_some() {
-        println!("  emitted code kept in {}", dir.display());
+        eprintln!("emitted code kept in {}", dir.display());
     } else {
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -1,35 +1,41 @@
 //! 10 s of the vertical empty rig (5 mm at 5.47 Hz, zeta = 0.1) at each
 //! contact stiffness of the source's study. Wall time from divan; the steps
-//! and mean step of each run are printed to stderr, so `docs/results.md`'s table
-//! (wall time, steps, mean step per Kc) comes from one `cargo bench` run.
-//! Real time is 10.05 s (10 s driven after the 0.05 s settling phase): a
-//! wall time under 1.005 s is the "10x faster than real time" target.
+//! and mean step of each run are printed first as a table, so
+//! `docs/results.md`'s table (written by `wagon figures --bench`) comes
+//! from one `cargo bench` run. Real time is 10.05 s (10 s driven after the
+//! 0.05 s settling phase): a wall time under 1.005 s is the "10x faster
+//! than real time" target.
 //!
 //! Baselines in the same run, at 58 MN/m: the same integration with
-//! nothing recorded (the solver alone), and recorded as until session 6
-//! (every state and output every 0.1 ms).
+//! nothing recorded (the solver alone), and with every state and output
+//! recorded each 0.1 ms.
 
 use models::rig::{self, Direction, Load, RigCase, DRIVE_START};
 use runtime::solver::{Park, Recorder};
 
+const KC: [f64; 3] = [8.29e6, 58e6, 165.8e6];
+
 fn main() {
+    // One run per stiffness for its step counts (the same in every sample).
+    println!("| Kc | steps | rejected | mean step [ms] |\n|---|---|---|---|");
+    for kc in KC {
+        let result = rig::run(&case(kc), |_| {}).expect("the rig runs");
+        let s = &result.summary.solver;
+        println!(
+            "| {} | {} | {} | {:.2} |",
+            kc / 1e6,
+            s.steps,
+            s.rejected_steps,
+            s.h_mean * 1e3
+        );
+    }
+    println!();
     divan::main();
 }
 
-#[divan::bench(args = [8.29e6, 58e6, 165.8e6], sample_count = 7, sample_size = 1)]
+#[divan::bench(args = KC, sample_count = 7, sample_size = 1)]
 fn vertical_empty_10s(kc: f64) {
-    let case = case(kc);
-    let result = rig::run(divan::black_box(&case), |_| {}).expect("the rig runs");
-    let s = &result.summary.solver;
-    eprintln!(
-        "Kc = {:.2} MN/m: {} steps ({} rejected), mean step {:.4} ms, min {:.2e} s, wall {:.3} s",
-        kc / 1e6,
-        s.steps,
-        s.rejected_steps,
-        s.h_mean * 1e3,
-        s.h_min,
-        result.summary.wall_time
-    );
+    rig::run(divan::black_box(&case(kc)), |_| {}).expect("the rig runs");
 }
 
 fn case(kc: f64) -> RigCase {
@@ -57,6 +63,6 @@ fn baseline_58_nothing_recorded() -> usize {
 }
 
 #[divan::bench(sample_count = 7, sample_size = 1)]
-fn baseline_58_recorded_as_in_session_6() -> usize {
+fn baseline_58_every_state_each_0_1_ms() -> usize {
     integrate_58(Recorder::every(1e-4))
 }

@@ -266,9 +266,9 @@ fn main() {
         "|---|---|---|---|---|---|---|---|---|---|".to_string(),
     ];
     let mut ratios = vec![
-        "| model | target | steps Park/diffsol | rhs evals Park/diffsol | time Park/diffsol |"
-            .to_string(),
-        "|---|---|---|---|---|".to_string(),
+        // docs/results.md's form (`wagon figures --bench`).
+        "| model | target error | steps | rhs evals | time | Park | diffsol |".to_string(),
+        "|---|---|---|---|---|---|---|".to_string(),
     ];
     for p in problems
         .iter()
@@ -314,9 +314,10 @@ fn main() {
             })
             .collect();
         for target in p.targets {
-            let mut row = Vec::new();
+            // Per solver: its run at the loosest scale that meets the
+            // target, or the best error the grid reached.
+            let mut met = Vec::new();
             for ((name, solve), curve) in p.solvers.iter().zip(&curves) {
-                // the loosest scale whose run meets the target
                 let Some((scale, e, o)) = curve.iter().find_map(|(s, o)| {
                     o.as_ref()
                         .filter(|(e, _)| *e <= target)
@@ -326,6 +327,11 @@ fn main() {
                         "| {} | {target:.0e} | {name} | none of the grid meets it | | | | | | |",
                         p.name
                     ));
+                    let best = curve
+                        .iter()
+                        .filter_map(|(s, o)| o.as_ref().map(|(e, _)| (*s, *e)))
+                        .min_by(|a, b| a.1.total_cmp(&b.1));
+                    met.push(Err(best));
                     continue;
                 };
                 let t = median(
@@ -337,15 +343,26 @@ fn main() {
                     "| {} | {target:.0e} | {name} | {scale:.2} | {e:.1e} | {} | {} | {} | {} | {t:.3} s |",
                     p.name, o.steps, o.rhs_evals, o.jac_evals, o.factorizations
                 ));
-                row.push((o.steps as f64, o.rhs_evals as f64, t));
+                met.push(Ok((o.steps as f64, o.rhs_evals as f64, t)));
             }
-            if let [park, ds] = row[..] {
+            let cell = |m: &Result<(f64, f64, f64), Option<(f64, f64)>>| match m {
+                Ok((steps, _, t)) => format!("{steps} steps, {t:.3} s"),
+                Err(Some((scale, e))) => format!("not met: {e:.1e} at {scale:.2}"),
+                Err(None) => "not met: every run stopped".to_string(),
+            };
+            if let [park, ds] = &met[..] {
+                let ratio = |k: usize| match (park, ds) {
+                    (Ok(a), Ok(b)) => format!("{:.2}", [a.0, a.1, a.2][k] / [b.0, b.1, b.2][k]),
+                    _ => "-".to_string(),
+                };
                 ratios.push(format!(
-                    "| {} | {target:.0e} | {:.2} | {:.2} | {:.2} |",
+                    "| {} | {target:.0e} | {} | {} | {} | {} | {} |",
                     p.name,
-                    park.0 / ds.0,
-                    park.1 / ds.1,
-                    park.2 / ds.2
+                    ratio(0),
+                    ratio(1),
+                    ratio(2),
+                    cell(park),
+                    cell(ds)
                 ));
             }
         }

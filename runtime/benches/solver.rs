@@ -271,18 +271,20 @@ fn print_comparison() {
                 t * 1e3
             );
         }
-        ratios.push((
-            name,
-            target,
+        ratios.push(format!(
+            "| {name} | {target:.0e} | {:.2} | {:.2} | {:.2} | {:.2} / {:.2} us |",
             park.steps as f64 / ds.steps as f64,
             park.rhs_evals as f64 / ds.rhs_evals as f64,
             t_park / t_ds,
+            t_park / park.steps as f64 * 1e6,
+            t_ds / ds.steps as f64 * 1e6,
         ));
     }
-    println!("\n| problem | target error | steps Park/diffsol | rhs evals Park/diffsol | time Park/diffsol |");
-    println!("|---|---|---|---|---|");
-    for (name, target, s, r, t) in ratios {
-        println!("| {name} | {target:.0e} | {s:.2} | {r:.2} | {t:.2} |");
+    // The ratios in docs/results.md's form (`wagon figures --bench`).
+    println!("\n| problem | error | steps | rhs evals | time | time per step, Park / diffsol |");
+    println!("|---|---|---|---|---|---|");
+    for row in ratios {
+        println!("{row}");
     }
     println!();
 }

@@ -29,23 +29,33 @@ pub const STEADY_WINDOW: f64 = 40.0;
 pub struct CurvingCase {
     #[serde(rename = "speed_m_per_s")]
     pub speed: f64,
-    /// Curve radius, positive for a curve to the left [m].
-    #[serde(rename = "radius_m")]
-    pub radius: f64,
-    /// Cant: the outer rail's height over the inner one on 1500 mm [m].
-    #[serde(rename = "cant_m")]
-    pub cant: f64,
-    /// Length of the clothoid from straight track into the curve [m].
-    #[serde(rename = "transition_m")]
-    pub transition: f64,
+    /// The track's line.
+    #[serde(flatten)]
+    pub line: CurvingLine,
     /// Distance the vehicle runs in the circular curve once it is all in it [m].
     #[serde(rename = "steady_m")]
     pub steady: f64,
-    /// A track file's alignment in place of the radius, cant and
-    /// transition: the run follows it from its first point on, and the
-    /// steady values are those after its last point.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub alignment_file: Option<TrackFile>,
+}
+
+/// The line a curving case runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum CurvingLine {
+    /// Straight track, a clothoid, then a circular curve.
+    EntryCurve {
+        /// Curve radius, positive for a curve to the left [m].
+        #[serde(rename = "radius_m")]
+        radius: f64,
+        /// Cant: the outer rail's height over the inner one on 1500 mm [m].
+        #[serde(rename = "cant_m")]
+        cant: f64,
+        /// Length of the clothoid from straight track into the curve [m].
+        #[serde(rename = "transition_m")]
+        transition: f64,
+    },
+    /// A track file's alignment: the run follows it from its first point
+    /// on, and the steady values are those after its last point.
+    File { alignment_file: TrackFile },
 }
 
 /// The alignment of a track file as a curving case runs it.
@@ -76,49 +86,56 @@ impl CurvingCase {
                 self.steady
             ));
         }
-        if let Some(file) = &self.alignment_file {
-            if file
-                .points
-                .first()
-                .is_none_or(|p| p[1] != 0.0 || p[2] != 0.0)
-            {
-                return bad(format!(
-                    "--alignment {}: the first point must be on straight track (curvature 0, \
-                     cant 0), since the wagon settles on straight track before it",
-                    file.path
-                ));
-            }
-            for (i, &[s, k, c]) in file.points.iter().enumerate() {
-                if !(k.abs() <= MAX_CURVATURE && c.abs() <= MAX_CANT_ANGLE) {
+        match &self.line {
+            CurvingLine::File {
+                alignment_file: file,
+            } => {
+                if file
+                    .points
+                    .first()
+                    .is_none_or(|p| p[1] != 0.0 || p[2] != 0.0)
+                {
                     return bad(format!(
-                        "--alignment {}: point {} (at {s} m): curvature {k} 1/m and cant {c} rad \
-                         must be within +-{MAX_CURVATURE} 1/m (R 100 m) and +-{MAX_CANT_ANGLE} rad \
-                         (200 mm)",
-                        file.path,
-                        i + 1
+                        "--alignment {}: the first point must be on straight track (curvature \
+                         0, cant 0), since the wagon settles on straight track before it",
+                        file.path
+                    ));
+                }
+                for (i, &[s, k, c]) in file.points.iter().enumerate() {
+                    if !(k.abs() <= MAX_CURVATURE && c.abs() <= MAX_CANT_ANGLE) {
+                        return bad(format!(
+                            "--alignment {}: point {} (at {s} m): curvature {k} 1/m and cant \
+                             {c} rad must be within +-{MAX_CURVATURE} 1/m (R 100 m) and \
+                             +-{MAX_CANT_ANGLE} rad (200 mm)",
+                            file.path,
+                            i + 1
+                        ));
+                    }
+                }
+            }
+            &CurvingLine::EntryCurve {
+                radius,
+                cant,
+                transition,
+            } => {
+                if !(radius.is_finite() && radius.abs() >= 100.0) {
+                    return bad(format!(
+                        "--radius: the curve radius must be 100 m or more (negative for a curve \
+                         to the right), got {radius} m"
+                    ));
+                }
+                if !(cant.is_finite() && cant.abs() <= 0.2) {
+                    return bad(format!(
+                        "--cant: the cant must be within +-200 mm, got {} mm",
+                        cant * 1e3
+                    ));
+                }
+                if !(transition.is_finite() && transition >= 1.0) {
+                    return bad(format!(
+                        "--transition: the transition must be 1 m or longer, got {transition} m"
                     ));
                 }
             }
-            return Ok(());
-        }
-        if !(self.radius.is_finite() && self.radius.abs() >= 100.0) {
-            return bad(format!(
-                "--radius: the curve radius must be 100 m or more (negative for a curve to the \
-                 right), got {} m",
-                self.radius
-            ));
-        }
-        if !(self.cant.is_finite() && self.cant.abs() <= 0.2) {
-            return bad(format!(
-                "--cant: the cant must be within +-200 mm, got {} mm",
-                self.cant * 1e3
-            ));
-        }
-        if !(self.transition.is_finite() && self.transition >= 1.0) {
-            return bad(format!(
-                "--transition: the transition must be 1 m or longer, got {} m",
-                self.transition
-            ));
         }
         Ok(())
     }
@@ -126,14 +143,20 @@ impl CurvingCase {
     /// The line from the transition's start: (distance [m], curvature
     /// [1/m], cant [rad]), the file's points or the entry of the curve.
     pub fn points(&self) -> Vec<[f64; 3]> {
-        match &self.alignment_file {
-            Some(file) => file.points.clone(),
-            None => vec![
+        match self.line {
+            CurvingLine::File {
+                alignment_file: ref file,
+            } => file.points.clone(),
+            CurvingLine::EntryCurve {
+                radius,
+                cant,
+                transition,
+            } => vec![
                 [0.0, 0.0, 0.0],
                 [
-                    self.transition,
-                    1.0 / self.radius,
-                    (self.cant / CANT_BASE).asin() * self.radius.signum(),
+                    transition,
+                    1.0 / radius,
+                    (cant / CANT_BASE).asin() * radius.signum(),
                 ],
             ],
         }
@@ -282,12 +305,13 @@ pub fn run_curving(
         .settle(SETTLING_TIME)
         .map_err(HuntingError::Solver)?;
     set_alignment(vehicle, line)?;
+    let options = vehicle.solver_options();
     let SettledRun {
         time,
         record,
         solver,
         wall_time_s,
-    } = run_from_settled(vehicle, &mut y, case.duration(), &mut progress)?;
+    } = run_from_settled(vehicle, &mut y, case.duration(), options, &mut progress)?;
     let bodies = vehicle.bodies();
     let summary = summarise(case, &time, &record, &bodies, settling, solver, wall_time_s)?;
     Ok(CurvingResult {
@@ -378,34 +402,66 @@ mod tests {
     #[test]
     fn the_cant_deficiency_of_a_case() {
         // 600 m, 20 m/s, 100 mm: 400 / 600 - 9.81 x 0.1 / 1.5 x cos = 0.013 m/s2.
-        let case = CurvingCase {
-            speed: 20.0,
-            radius: 600.0,
+        let entry = |radius: f64| CurvingLine::EntryCurve {
+            radius,
             cant: 0.1,
             transition: 60.0,
+        };
+        let case = CurvingCase {
+            speed: 20.0,
+            line: entry(600.0),
             steady: 100.0,
-            alignment_file: None,
         };
         let c = (0.1f64 / 1.5).asin();
         let a = 400.0 / 600.0 * c.cos() - 9.81 * c.sin();
         assert!((case.unbalanced_acceleration() - a).abs() < 1e-12);
         let right = CurvingCase {
-            radius: -600.0,
+            line: entry(-600.0),
             ..case.clone()
         };
         assert!((right.unbalanced_acceleration() - a).abs() < 1e-12);
         assert!(right.cant_angle() < 0.0 && case.cant_angle() > 0.0);
         assert!(CurvingCase {
-            radius: 50.0,
+            line: entry(50.0),
             ..case.clone()
         }
         .check()
         .is_err());
         assert!(CurvingCase {
             steady: 10.0,
-            ..case
+            ..case.clone()
         }
         .check()
         .is_err());
+    }
+
+    #[test]
+    fn a_case_records_only_the_line_it_runs() {
+        let case = CurvingCase {
+            speed: 20.0,
+            line: CurvingLine::File {
+                alignment_file: TrackFile {
+                    path: "line.csv".into(),
+                    points: vec![[0.0, 0.0, 0.0], [50.0, 1.0 / 600.0, 0.0]],
+                },
+            },
+            steady: 100.0,
+        };
+        let json = serde_json::to_value(&case).unwrap();
+        assert_eq!(json["alignment_file"]["path"], "line.csv");
+        assert!(json.get("radius_m").is_none() && json.get("cant_m").is_none());
+        let entry = CurvingCase {
+            line: CurvingLine::EntryCurve {
+                radius: 300.0,
+                cant: 0.1,
+                transition: 40.0,
+            },
+            ..case
+        };
+        let json = serde_json::to_value(&entry).unwrap();
+        assert_eq!(
+            (json["radius_m"].as_f64(), json.get("alignment_file")),
+            (Some(300.0), None)
+        );
     }
 }

@@ -5,7 +5,7 @@
 use crate::flange::FlangeOnset;
 use crate::motions::{motion_amplitudes, MotionAmplitude};
 use crate::vehicle::{HuntingVehicle, LEAD_LATERAL, LEAD_LATERAL_VELOCITY};
-use runtime::solver::{Park, Recorder, SolveError, SolveStats, StopReason};
+use runtime::solver::{Park, ParkOptions, Recorder, SolveError, SolveStats, StopReason};
 use serde::{Deserialize, Serialize};
 
 /// One hunting run (reference-wagon.md section 6): straight track at `speed`, one
@@ -292,18 +292,19 @@ pub struct SettledRun {
 }
 
 /// Runs `vehicle` from its settled state `y` at [`SETTLING_TIME`] for
-/// `duration` seconds; `progress(t)` after every step with the time from
-/// the end of settling. Ctrl-C stops the run after the current step
-/// (`crate::interrupt`); a stopped or failed run returns what it recorded.
+/// `duration` seconds with the solver's `options`; `progress(t)` after
+/// every step with the time from the end of settling. Ctrl-C stops the run
+/// after the current step (`crate::interrupt`); a stopped or failed run
+/// returns what it recorded.
 pub fn run_from_settled(
     vehicle: &mut dyn HuntingVehicle,
     y: &mut [f64],
     duration: f64,
+    options: ParkOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<SettledRun, HuntingError> {
     let mut record = Recorder::every(RECORD_INTERVAL);
     let started = std::time::Instant::now();
-    let options = vehicle.solver_options();
     let solver = Park::new(options).integrate_until(
         vehicle,
         SETTLING_TIME,
@@ -337,6 +338,19 @@ pub fn run_hunting(
     vehicle: &mut dyn HuntingVehicle,
     case: &HuntingCase,
     flange: FlangeOnset,
+    progress: impl FnMut(f64),
+) -> Result<HuntingResult, HuntingError> {
+    let options = vehicle.solver_options();
+    run_hunting_with(vehicle, case, flange, options, progress)
+}
+
+/// [`run_hunting`] with other solver settings than the vehicle's own
+/// after the settling (the benchmark of the settings, `benches/settings.rs`).
+pub fn run_hunting_with(
+    vehicle: &mut dyn HuntingVehicle,
+    case: &HuntingCase,
+    flange: FlangeOnset,
+    options: ParkOptions,
     mut progress: impl FnMut(f64),
 ) -> Result<HuntingResult, HuntingError> {
     case.check()?;
@@ -350,7 +364,7 @@ pub fn run_hunting(
         record,
         solver,
         wall_time_s,
-    } = run_from_settled(vehicle, &mut y, case.duration, &mut progress)?;
+    } = run_from_settled(vehicle, &mut y, case.duration, options, &mut progress)?;
     let series = |name: &str| {
         record.output(name).ok_or_else(|| {
             HuntingError::BadCase(format!("the model has no output {name} (see vehicle.rs)"))

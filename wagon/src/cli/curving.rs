@@ -7,7 +7,7 @@ use super::hunting::{check_speeds, parameters, Parameter, ParameterArgs};
 use super::output::{Column, OutputDir, Progress};
 use super::CliError;
 use crate::assessment::{self, wheelset_output, WHEELSETS};
-use crate::curving::{self, CurvingCase, CurvingResult, CurvingSummary, TrackFile};
+use crate::curving::{self, CurvingCase, CurvingLine, CurvingResult, CurvingSummary, TrackFile};
 use crate::hunting::HuntingError;
 use crate::plot::{self, PlotSpec, Series};
 use crate::report;
@@ -44,33 +44,37 @@ pub struct CurveArgs {
 
 impl CurveArgs {
     pub fn case(&self, speed: f64) -> Result<CurvingCase, CliError> {
-        let alignment_file = match &self.alignment {
-            None => None,
+        let line = match &self.alignment {
+            None => CurvingLine::EntryCurve {
+                radius: self.radius,
+                cant: self.cant,
+                transition: self.transition,
+            },
             Some(path) => {
-                let bad = |e: String| {
+                let text = std::fs::read_to_string(path).map_err(|e| {
+                    CliError::BadInput(format!("--alignment {}: {e}", path.display()))
+                })?;
+                let line = Alignment::from_csv(&text).map_err(|e| {
                     CliError::BadInput(format!(
                         "--alignment {}: {e} (the columns are {})",
                         path.display(),
                         alignment::CSV_HEADER
                     ))
-                };
-                let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-                let line = Alignment::from_csv(&text).map_err(|e| bad(e.to_string()))?;
+                })?;
                 let points = line.points();
                 let first = points[0][0];
-                Some(TrackFile {
-                    path: path.display().to_string(),
-                    points: points.iter().map(|p| [p[0] - first, p[1], p[2]]).collect(),
-                })
+                CurvingLine::File {
+                    alignment_file: TrackFile {
+                        path: path.display().to_string(),
+                        points: points.iter().map(|p| [p[0] - first, p[1], p[2]]).collect(),
+                    },
+                }
             }
         };
         Ok(CurvingCase {
             speed,
-            radius: self.radius,
-            cant: self.cant,
-            transition: self.transition,
+            line,
             steady: self.steady,
-            alignment_file,
         })
     }
 }
@@ -245,9 +249,11 @@ fn record_stop(
 
 /// The steady values and the assessment, one column per model.
 fn print_table(case: &CurvingCase, results: &[(&str, CurvingSummary)]) {
-    let track = match &case.alignment_file {
-        Some(file) => format!("{}, then steady", file.path),
-        None => format!("R {:.0} m, cant {:.0} mm", case.radius, case.cant * 1e3),
+    let track = match &case.line {
+        CurvingLine::File { alignment_file } => format!("{}, then steady", alignment_file.path),
+        CurvingLine::EntryCurve { radius, cant, .. } => {
+            format!("R {radius:.0} m, cant {:.0} mm", cant * 1e3)
+        }
     };
     println!(
         "{track}, {:.1} m/s: unbalanced lateral acceleration {:.2} m/s2",

@@ -6,9 +6,10 @@
 //! cases' `summary.json` files, stamped with the commit. `--check` writes
 //! nothing and fails when a documented figure differs from what the code
 //! now computes (README's test command runs it on the quick cases).
-//! `--bench` runs the divan benchmarks behind docs/performance.md's
-//! tables instead (`cargo bench`, several minutes on a quiet machine) and
-//! writes those tables from their results.
+//! `--bench` runs the benchmarks behind docs/performance.md's and
+//! docs/results.md's benchmark tables instead (`cargo bench`, about half
+//! an hour on a quiet machine; `--only` picks some) and writes those tables
+//! from divan's results and the tables the benchmarks print.
 
 use super::CliError;
 use serde_json::Value;
@@ -27,11 +28,25 @@ pub struct Args {
     /// it the main job also runs on the three backends (a few minutes).
     #[arg(long, conflicts_with = "bench")]
     pub quick: bool,
-    /// The benchmarks' tables of docs/performance.md instead: runs `cargo
-    /// bench` for each (from the repository's root; builds the benchmarks
-    /// first) and writes their results, timings never checked.
+    /// The benchmarks' tables of docs/performance.md and docs/results.md
+    /// instead: runs `cargo bench` for each (from the repository's root;
+    /// builds the benchmarks first) and writes their results, timings never
+    /// checked.
     #[arg(long)]
     pub bench: bool,
+    /// docs/performance.md's Build table instead: clones `--old` and this
+    /// repository's HEAD under `--out`, builds each from a cold `target/`
+    /// one after the other, then the rebuilds (about 40 minutes on 2 cores;
+    /// run it on an otherwise idle machine).
+    #[arg(long, conflicts_with_all = ["bench", "check", "quick"])]
+    pub build_cost: bool,
+    /// With `--build-cost`, the commit the build is compared with.
+    #[arg(long, requires = "build_cost", default_value = BUILD_BASELINE)]
+    pub old: String,
+    /// With `--bench`, only these benchmarks (`bench-rig`, ...; repeat or
+    /// separate with commas) and the tables written from them.
+    #[arg(long, requires = "bench", value_delimiter = ',')]
+    pub only: Vec<String>,
     /// The documentation folder.
     #[arg(long, default_value = "docs")]
     pub docs: PathBuf,
@@ -40,7 +55,10 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-/// A divan benchmark whose table feeds docs/performance.md.
+/// A benchmark whose output feeds the documents: divan's table and the
+/// markdown tables its own report prints. Each runs with `--workspace`, so
+/// that its dependencies resolve the features of README's test build and
+/// reuse what it compiled (`-p PACKAGE` alone would compile them again).
 struct Bench {
     name: &'static str,
     /// `cargo` arguments that run it.
@@ -50,21 +68,49 @@ struct Bench {
 const BENCHES: &[Bench] = &[
     Bench {
         name: "bench-wagon",
-        cargo: &["bench", "-p", "models", "--bench", "wagon"],
+        cargo: &["bench", "--workspace", "--bench", "wagon"],
     },
     Bench {
         name: "bench-backends",
-        cargo: &["bench", "-p", "wagon", "--bench", "backends"],
+        cargo: &["bench", "--workspace", "--bench", "backends"],
     },
     Bench {
         name: "bench-stability",
-        cargo: &["bench", "-p", "wagon", "--bench", "stability"],
+        cargo: &["bench", "--workspace", "--bench", "stability"],
     },
     Bench {
         name: "bench-wheel-rail",
-        cargo: &["bench", "-p", "runtime", "--bench", "wheel_rail"],
+        cargo: &["bench", "--workspace", "--bench", "wheel_rail"],
+    },
+    Bench {
+        name: "bench-contact",
+        cargo: &["bench", "--workspace", "--bench", "contact"],
+    },
+    Bench {
+        name: "bench-solver",
+        cargo: &["bench", "--workspace", "--bench", "solver"],
+    },
+    Bench {
+        name: "bench-scaling",
+        cargo: &["bench", "--workspace", "--bench", "scaling"],
+    },
+    Bench {
+        name: "bench-rig",
+        cargo: &["bench", "--workspace", "--bench", "rig"],
+    },
+    Bench {
+        name: "bench-solvers",
+        cargo: &["bench", "--workspace", "--bench", "solvers"],
+    },
+    Bench {
+        name: "bench-settings",
+        cargo: &["bench", "--workspace", "--bench", "settings"],
     },
 ];
+
+/// The Build table's baseline: main before the build's levers (four
+/// compiled wagon models, no feature unification).
+const BUILD_BASELINE: &str = "d9a2a37";
 
 /// A run whose `summary.json` feeds the documents.
 struct Case {
@@ -143,8 +189,10 @@ enum Source {
     Quick,
     /// The main job on the three backends.
     Runs,
-    /// The benchmarks (`--bench`).
-    Bench,
+    /// One of the benchmarks (`--bench`), by its name in `BENCHES`.
+    Bench(&'static str),
+    /// The build from cold folders (`--build-cost`).
+    BuildCost,
 }
 
 /// A generated table: its marker name, its document, its header.
@@ -191,7 +239,7 @@ const BLOCKS: &[Block] = &[
     Block {
         name: "bench-backends",
         doc: "performance.md",
-        source: Source::Bench,
+        source: Source::Bench("bench-backends"),
         header: &[
             "`cargo bench -p wagon --bench backends` (one sample)",
             "compiled",
@@ -203,7 +251,7 @@ const BLOCKS: &[Block] = &[
     Block {
         name: "bench-wagon",
         doc: "performance.md",
-        source: Source::Bench,
+        source: Source::Bench("bench-wagon"),
         header: &[
             "`cargo bench -p models --bench wagon`",
             "compiled",
@@ -216,7 +264,7 @@ const BLOCKS: &[Block] = &[
     Block {
         name: "bench-stability",
         doc: "performance.md",
-        source: Source::Bench,
+        source: Source::Bench("bench-stability"),
         header: &[
             "`cargo bench -p wagon --bench stability` (one sample)",
             "wall time",
@@ -227,7 +275,7 @@ const BLOCKS: &[Block] = &[
     Block {
         name: "bench-wheel-rail",
         doc: "results.md",
-        source: Source::Bench,
+        source: Source::Bench("bench-wheel-rail"),
         header: &[
             "evaluation (median of 100 samples of 64 wheelset states)",
             "per wheelset",
@@ -235,19 +283,138 @@ const BLOCKS: &[Block] = &[
         ],
         rows: bench_wheel_rail_rows,
     },
+    Block {
+        name: "bench-newton-matrix",
+        doc: "results.md",
+        source: Source::Bench("bench-wagon"),
+        header: &[
+            "the wagon's Newton matrix `I - c J`, factor + one solve",
+            "fastest",
+            "median",
+            "ratio (median)",
+        ],
+        rows: bench_newton_matrix_rows,
+    },
+    Block {
+        name: "bench-contact",
+        doc: "results.md",
+        source: Source::Bench("bench-contact"),
+        header: &[
+            "one point-plane contact (median over 1024 points)",
+            "per point",
+            "ratio to the spring-damper",
+        ],
+        rows: bench_contact_rows,
+    },
+    Block {
+        name: "bench-solver",
+        doc: "results.md",
+        source: Source::Bench("bench-solver"),
+        header: SOLVER_RATIOS,
+        rows: |runs| printed_table(runs, "bench-solver", SOLVER_RATIOS),
+    },
+    Block {
+        name: "bench-solvers",
+        doc: "results.md",
+        source: Source::Bench("bench-solvers"),
+        header: MODEL_SOLVER_RATIOS,
+        rows: |runs| printed_table(runs, "bench-solvers", MODEL_SOLVER_RATIOS),
+    },
+    Block {
+        name: "bench-scaling",
+        doc: "results.md",
+        source: Source::Bench("bench-scaling"),
+        header: SCALING,
+        rows: |runs| printed_table(runs, "bench-scaling", SCALING),
+    },
+    Block {
+        name: BUILD_COST,
+        doc: "performance.md",
+        source: Source::BuildCost,
+        header: &["what", "command", "old", "new", "new / old", "target"],
+        rows: build_cost_rows,
+    },
+    Block {
+        name: "bench-settings",
+        doc: "performance.md",
+        source: Source::Bench("bench-settings"),
+        header: SOLVER_SETTINGS,
+        rows: |runs| printed_table(runs, "bench-settings", SOLVER_SETTINGS),
+    },
+    Block {
+        name: "bench-rig",
+        doc: "results.md",
+        source: Source::Bench("bench-rig"),
+        header: &[
+            "10 s vertical empty (real time 10.05 s)",
+            "median wall",
+            "real time / wall",
+            "steps (rejected)",
+            "mean step",
+            "source's mean step",
+        ],
+        rows: bench_rig_rows,
+    },
 ];
+
+/// The headers of the tables the benchmarks print in the documents' form
+/// (`runtime/benches/solver.rs`, `models/benches/solvers.rs`,
+/// `codegen/benches/scaling.rs`, `models/benches/rig.rs`,
+/// `wagon/benches/settings.rs`).
+const SOLVER_RATIOS: &[&str] = &[
+    "problem",
+    "error",
+    "steps",
+    "rhs evals",
+    "time",
+    "time per step, Park / diffsol",
+];
+const MODEL_SOLVER_RATIOS: &[&str] = &[
+    "model",
+    "target error",
+    "steps",
+    "rhs evals",
+    "time",
+    "Park",
+    "diffsol",
+];
+const SCALING: &[&str] = &["figure", "value"];
+const SOLVER_SETTINGS: &[&str] = &[
+    "setting (4 s of the main job)",
+    "alternative",
+    "steps",
+    "Newton failures",
+    "Jacobians",
+    "wall",
+    "amplitude, last second",
+];
+const RIG_STEPS: &[&str] = &["Kc", "steps", "rejected", "mean step [ms]"];
 
 impl Block {
     fn wanted(&self, args: &Args) -> bool {
         match self.source {
-            Source::Bench => args.bench,
-            Source::Quick => !args.bench,
-            Source::Runs => !args.bench && !args.quick,
+            Source::Bench(b) => {
+                args.bench && (args.only.is_empty() || args.only.iter().any(|o| o == b))
+            }
+            Source::BuildCost => args.build_cost,
+            Source::Quick => !args.bench && !args.build_cost,
+            Source::Runs => !args.bench && !args.build_cost && !args.quick,
         }
     }
 }
 
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if let Some(bad) = args
+        .only
+        .iter()
+        .find(|o| !BENCHES.iter().any(|b| b.name == o.as_str()))
+    {
+        let names: Vec<&str> = BENCHES.iter().map(|b| b.name).collect();
+        return Err(CliError::BadInput(format!(
+            "--only {bad}: no such benchmark; the benchmarks are {}",
+            names.join(", ")
+        )));
+    }
     let blocks: Vec<&Block> = BLOCKS.iter().filter(|b| b.wanted(args)).collect();
     // Every document and marker first: a typo should not cost the runs.
     let mut docs: BTreeMap<&str, String> = BTreeMap::new();
@@ -267,6 +434,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let runs = if args.bench {
         run_benches(args)?
+    } else if args.build_cost {
+        let dir = args.out.join(BUILD_COST);
+        let value = super::build_cost::measure(repository_root(args), &dir, &args.old)?;
+        let summary = dir.join("summary.json");
+        let text =
+            serde_json::to_string_pretty(&value).map_err(|e| CliError::Failed(e.to_string()))?;
+        fs::write(&summary, text)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
+        Runs::from([(BUILD_COST, value)])
     } else {
         run_cases(args)?
     };
@@ -329,6 +505,7 @@ fn run_cases(args: &Args) -> Result<Runs, CliError> {
             command.arg("--out").arg(&dir);
         }
         eprintln!("figures: wagon {}", case.args.join(" "));
+        let started = std::time::Instant::now();
         let output = command
             .output()
             .map_err(|e| CliError::Failed(format!("wagon {}: {e}", case.args.join(" "))))?;
@@ -346,25 +523,26 @@ fn run_cases(args: &Args) -> Result<Runs, CliError> {
         }
         let text = fs::read_to_string(&summary)
             .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
-        let value = serde_json::from_str(&text)
+        let mut value: Value = serde_json::from_str(&text)
             .map_err(|e| CliError::Failed(format!("{}: {e}", summary.display())))?;
+        // The whole command's wall time, set-up and compilation included.
+        value[COMMAND_WALL] = started.elapsed().as_secs_f64().into();
         runs.insert(case.name, value);
     }
     Ok(runs)
 }
 
 /// Runs each benchmark with cargo from the repository's root (the
-/// documents' parent folder) and reads its table; keeps divan's text and
+/// documents' parent folder) and reads its tables; keeps its output and
 /// the numbers read from it in the benchmark's folder under `--out`.
 fn run_benches(args: &Args) -> Result<Runs, CliError> {
-    let root = args
-        .docs
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let root = repository_root(args);
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut runs = Runs::new();
-    for bench in BENCHES {
+    for bench in BENCHES
+        .iter()
+        .filter(|b| args.only.is_empty() || args.only.iter().any(|o| o == b.name))
+    {
         let dir = args.out.join(bench.name);
         fs::create_dir_all(&dir).map_err(|e| {
             CliError::BadInput(format!(
@@ -384,15 +562,24 @@ fn run_benches(args: &Args) -> Result<Runs, CliError> {
         if !output.status.success() {
             return Err(CliError::Failed(format!("{line} failed")));
         }
-        let table =
-            super::divan::read(&text).map_err(|e| CliError::Failed(format!("{line}: {e}")))?;
+        // A benchmark prints divan's table, its own tables, or both.
+        let printed = super::bench_output::markdown_tables(&text);
+        let table = match super::bench_output::divan_table(&text) {
+            Ok(table) => table,
+            Err(_) if !printed.is_empty() => Default::default(),
+            Err(e) => return Err(CliError::Failed(format!("{line}: {e}"))),
+        };
         let write = |file: &str, contents: &[u8]| {
             let path = dir.join(file);
             fs::write(&path, contents)
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
         };
-        write("divan.txt", text.as_bytes())?;
-        let value = serde_json::to_value(&table).map_err(|e| CliError::Failed(e.to_string()))?;
+        write("output.txt", text.as_bytes())?;
+        // divan's benchmarks by name, and the printed tables beside them.
+        let mut value =
+            serde_json::to_value(&table).map_err(|e| CliError::Failed(e.to_string()))?;
+        value[PRINTED_TABLES] =
+            serde_json::to_value(printed).map_err(|e| CliError::Failed(e.to_string()))?;
         write(
             "summary.json",
             serde_json::to_string_pretty(&value)
@@ -403,6 +590,23 @@ fn run_benches(args: &Args) -> Result<Runs, CliError> {
     }
     Ok(runs)
 }
+
+/// The repository's root: the documents' parent folder.
+fn repository_root(args: &Args) -> &Path {
+    args.docs
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// The build's measurement, by its name in the runs.
+const BUILD_COST: &str = "build-cost";
+
+/// The key of a case's whole command's wall time [s] in its summary as read.
+const COMMAND_WALL: &str = "figures_command_wall_s";
+
+/// The key of a benchmark's printed tables in its `summary.json`.
+const PRINTED_TABLES: &str = "printed_tables";
 
 /// The commit of the documents' working tree, as `git` names it.
 fn commit(docs: &Path) -> String {
@@ -448,16 +652,19 @@ const STAMP: &str = "Written by `wagon figures` from the runs' `summary.json` at
 /// The stamp of the benchmarks' tables.
 const BENCH_STAMP: &str =
     "Written by `wagon figures --bench` from the benchmarks' tables at commit ";
+/// The stamp of the Build table.
+const BUILD_STAMP: &str =
+    "Written by `wagon figures --build-cost` from the builds' `summary.json` at commit ";
 
 fn row_line(cells: &[String]) -> String {
     format!("| {} |", cells.join(" | "))
 }
 
 fn render(block: &Block, rows: &[Row], commit: &str) -> String {
-    let stamp = if block.source == Source::Bench {
-        BENCH_STAMP
-    } else {
-        STAMP
+    let stamp = match block.source {
+        Source::Bench(_) => BENCH_STAMP,
+        Source::BuildCost => BUILD_STAMP,
+        Source::Quick | Source::Runs => STAMP,
     };
     let mut out = format!("{stamp}{commit}.\n\n");
     out.push_str(&row_line(
@@ -711,15 +918,26 @@ fn main_job_rows(runs: &Runs) -> Result<Vec<Row>, String> {
 fn backend_rows(runs: &Runs) -> Result<Vec<Row>, String> {
     let backends = ["main-compiled", "main-jit", "main-interpreter"];
     let base = number(runs, backends[0], "wall_time_s")?;
+    let command_base = number(runs, backends[0], COMMAND_WALL)?;
     let mut wall = vec!["the run's wall time".to_string()];
+    let mut command =
+        vec!["the whole command (set-up and run-time compilation included)".to_string()];
     let mut result = vec!["steps, amplitude, peak lateral velocity".to_string()];
-    for b in backends {
-        let t = number(runs, b, "wall_time_s")?;
-        wall.push(if b == backends[0] {
+    let with_ratio = |t: f64, base: f64, first: bool| {
+        if first {
             format!("{t:.1} s")
         } else {
             format!("{t:.1} s ({:.2}x)", t / base)
-        });
+        }
+    };
+    for b in backends {
+        let first = b == backends[0];
+        wall.push(with_ratio(number(runs, b, "wall_time_s")?, base, first));
+        command.push(with_ratio(
+            number(runs, b, COMMAND_WALL)?,
+            command_base,
+            first,
+        ));
         result.push(format!(
             "{}, {:.2} mm, {:.0} mm/s",
             number(runs, b, "solver.steps")?,
@@ -728,10 +946,8 @@ fn backend_rows(runs: &Runs) -> Result<Vec<Row>, String> {
         ));
     }
     Ok(vec![
-        Row {
-            cells: wall,
-            checked: false,
-        },
+        timing_row(wall),
+        timing_row(command),
         Row {
             cells: result,
             checked: true,
@@ -745,8 +961,10 @@ fn time(seconds: f64) -> String {
         (seconds, "s")
     } else if seconds >= 1e-3 {
         (seconds * 1e3, "ms")
-    } else {
+    } else if seconds >= 1e-6 {
         (seconds * 1e6, "us")
+    } else {
+        (seconds * 1e9, "ns")
     };
     let digits = if value >= 100.0 {
         0
@@ -879,6 +1097,238 @@ fn bench_wheel_rail_rows(runs: &Runs) -> Result<Vec<Row>, String> {
         ]))
     })
     .collect()
+}
+
+fn build_cost_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let n = |path: &str| number(runs, BUILD_COST, path);
+    let built = |path: &str| -> Result<String, String> {
+        let crates = runs[BUILD_COST][path]["compiled"]
+            .as_array()
+            .ok_or_else(|| format!("build-cost/summary.json has no {path}.compiled"))?;
+        let names: Vec<&str> = crates.iter().filter_map(Value::as_str).collect();
+        let t = n(&format!("{path}.seconds"))?;
+        Ok(if names.is_empty() {
+            format!("{t:.1} s, nothing compiled")
+        } else {
+            format!("{t:.1} s, compiled: {}", names.join(", "))
+        })
+    };
+    let old = n("first_build_old.seconds")?;
+    let new = n("first_build_new.seconds")?;
+    let rebuild = n("rebuild_after_edit.seconds")?;
+    let program = "`cargo build --release -p wagon`".to_string();
+    let dash = || "-".to_string();
+    Ok(vec![
+        timing_row(vec![
+            "first build of the program".into(),
+            program.clone(),
+            format!("{old:.0} s"),
+            format!("{new:.0} s"),
+            format!("{:.2}", new / old),
+            "0.4".into(),
+        ]),
+        timing_row(vec![
+            format!(
+                "rebuild after editing a compiled model (`{}` -> `{}` in `{}`)",
+                super::build_cost::EDIT_FROM,
+                super::build_cost::EDIT_TO,
+                super::build_cost::EDITED_FILE
+            ),
+            program.clone(),
+            dash(),
+            format!("{rebuild:.0} s"),
+            format!("{:.2} of old's first build", rebuild / old),
+            "0.1".into(),
+        ]),
+        timing_row(vec![
+            "README's main command after its test command".into(),
+            format!("{program} after `cargo test --workspace --release --no-run`"),
+            dash(),
+            built("main_after_tests")?,
+            dash(),
+            "nothing but the binary".into(),
+        ]),
+        timing_row(vec![
+            "one test package after a workspace test build".into(),
+            "`cargo test --release -p models --test rig_snapshot --no-run`".into(),
+            dash(),
+            built("one_test_package")?,
+            dash(),
+            dash(),
+        ]),
+    ])
+}
+
+/// The rows of the table a benchmark printed under `header`, as printed.
+fn printed_table(runs: &Runs, bench: &str, header: &[&str]) -> Result<Vec<Row>, String> {
+    let tables = runs
+        .get(bench)
+        .and_then(|v| v.get(PRINTED_TABLES))
+        .and_then(Value::as_array)
+        .ok_or_else(|| format!("benchmark {bench} did not run"))?;
+    let cells = |v: &Value| -> Vec<String> {
+        v.as_array()
+            .into_iter()
+            .flatten()
+            .map(|c| c.as_str().unwrap_or_default().to_string())
+            .collect()
+    };
+    let table = tables
+        .iter()
+        .find(|t| cells(&t["header"]) == header)
+        .ok_or_else(|| {
+            format!(
+                "{bench} printed no table headed `{}`",
+                row_line(&header.iter().map(|h| h.to_string()).collect::<Vec<_>>())
+            )
+        })?;
+    let rows: Vec<Row> = table["rows"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|r| timing_row(cells(r)))
+        .collect();
+    if rows.is_empty() {
+        return Err(format!(
+            "{bench}'s table `{}` has no rows",
+            header.join(" | ")
+        ));
+    }
+    Ok(rows)
+}
+
+/// The one divan benchmark of `bench` whose path starts with `prefix`
+/// (arguments are printed as divan formats them).
+fn median_by_prefix(runs: &Runs, bench: &str, prefix: &str) -> Result<f64, String> {
+    let map = runs
+        .get(bench)
+        .and_then(Value::as_object)
+        .ok_or_else(|| format!("benchmark {bench} did not run"))?;
+    let mut found = map.iter().filter(|(k, _)| k.starts_with(prefix));
+    match (found.next(), found.next()) {
+        (Some((_, v)), None) => v["median_s"]
+            .as_f64()
+            .ok_or_else(|| format!("{bench}: {prefix}: no median")),
+        (None, _) => Err(format!("{bench} has no benchmark {prefix}...")),
+        (Some(_), Some(_)) => Err(format!("{bench}: more than one benchmark {prefix}...")),
+    }
+}
+
+fn bench_newton_matrix_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let n = |path: &str| number(runs, "bench-wagon", path);
+    let base = n("newton_matrix_condensed.median_s")?;
+    [
+        (
+            "condensed onto the 114 speeds (`runtime/src/solver/condensed.rs`)",
+            "newton_matrix_condensed",
+        ),
+        ("faer's general sparse LU", "newton_matrix_sparse_lu"),
+    ]
+    .into_iter()
+    .map(|(label, bench)| {
+        let median = n(&format!("{bench}.median_s"))?;
+        Ok(timing_row(vec![
+            label.to_string(),
+            time(n(&format!("{bench}.fastest_s"))?),
+            time(median),
+            format!("{:.2}", median / base),
+        ]))
+    })
+    .collect()
+}
+
+/// Contact points per sample of `runtime/benches/contact.rs`.
+const CONTACT_POINTS: f64 = 1024.0;
+
+fn bench_contact_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let per_point =
+        |prefix: &str| median_by_prefix(runs, "bench-contact", prefix).map(|t| t / CONTACT_POINTS);
+    let base = per_point("baseline_normal_spring_damper")?;
+    [
+        (
+            "baseline: the normal spring-damper alone",
+            "baseline_normal_spring_damper",
+        ),
+        ("stuck (elastic bristles)", "point_plane/(\"stuck\""),
+        ("presliding band", "point_plane/(\"presliding\""),
+        ("sliding", "point_plane/(\"sliding\""),
+        ("out of contact", "point_plane/(\"open\""),
+    ]
+    .into_iter()
+    .map(|(label, prefix)| {
+        let t = per_point(prefix)?;
+        Ok(timing_row(vec![
+            label.to_string(),
+            time(t),
+            format!("{:.1}", t / base),
+        ]))
+    })
+    .collect()
+}
+
+/// The rig's 10 s driven after its 0.05 s settling phase.
+const RIG_REAL_TIME_S: f64 = 10.05;
+
+/// The source's mean steps at the study's contact stiffnesses
+/// (docs/reference-wagon.md, the rig), by Kc in MN/m as the bench prints it.
+const RIG_SOURCE_MEAN_STEP: [(&str, &str); 2] =
+    [("8.29", "about 0.1 ms"), ("165.8", "about 0.025 ms")];
+
+fn bench_rig_rows(runs: &Runs) -> Result<Vec<Row>, String> {
+    let wall = |bench: &str| number(runs, "bench-rig", &format!("{bench}.median_s"));
+    let row = |label: String, t: f64, rest: [String; 3]| {
+        let mut cells = vec![label, time(t), format!("{:.1}x", RIG_REAL_TIME_S / t)];
+        cells.extend(rest);
+        timing_row(cells)
+    };
+    let mut rows = Vec::new();
+    for steps in printed_table(runs, "bench-rig", RIG_STEPS)? {
+        let [kc, steps, rejected, mean_ms] = &steps.cells[..] else {
+            return Err(format!(
+                "bench-rig: the row `{}` has not 4 cells",
+                steps.cells.join(" | ")
+            ));
+        };
+        let newton_per_m: f64 = kc
+            .parse::<f64>()
+            .map_err(|_| format!("bench-rig: Kc `{kc}` is not a number"))?
+            * 1e6;
+        let t = wall(&format!(
+            "vertical_empty_10s/{}",
+            newton_per_m.round() as u64
+        ))?;
+        let source = RIG_SOURCE_MEAN_STEP
+            .iter()
+            .find(|(k, _)| k == kc)
+            .map_or("-", |(_, step)| step);
+        rows.push(row(
+            format!("Kc = {kc} MN/m"),
+            t,
+            [
+                format!("{steps} ({rejected})"),
+                format!("{mean_ms} ms"),
+                source.to_string(),
+            ],
+        ));
+    }
+    for (label, bench) in [
+        (
+            "baseline: 58 MN/m with nothing recorded (the solver alone)",
+            "baseline_58_nothing_recorded",
+        ),
+        (
+            "baseline: 58 MN/m recording every state and output each 0.1 ms",
+            "baseline_58_every_state_each_0_1_ms",
+        ),
+    ] {
+        let dash = || "-".to_string();
+        rows.push(row(
+            label.to_string(),
+            wall(bench)?,
+            [dash(), dash(), dash()],
+        ));
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]

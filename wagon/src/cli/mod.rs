@@ -2,11 +2,12 @@
 //! derive) and a `run(&Args) -> Result<(), CliError>`; `src/main.rs`
 //! lists them.
 
+mod bench_output;
 pub mod bogie_test;
+mod build_cost;
 pub mod compare;
 pub mod critical;
 pub mod curving;
-mod divan;
 pub mod figures;
 pub mod hunting;
 pub mod models;

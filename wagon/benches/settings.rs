@@ -1,0 +1,100 @@
+//! The wagon's solver settings against the alternatives they were chosen
+//! over, each on the first 4 s of the main job (23 m/s, 5 mm) on the same
+//! machine in the same run, one run each. The table it prints is
+//! docs/performance.md's "Why the solver is set as it is" (written by
+//! `wagon figures --bench`). Wall time is the run's own, without the
+//! settling, which every setting shares.
+//!
+//! Run: `cargo bench -p wagon --bench settings`
+
+use models::wagon::StateKind;
+use runtime::solver::ParkOptions;
+use wagon::flange::standard_onset;
+use wagon::hunting::{run_hunting_with, HuntingCase};
+use wagon::vehicle::{self, HuntingVehicle};
+
+/// A setting of the wagon's and its alternative, as a change of options.
+struct Setting {
+    name: &'static str,
+    alternative: &'static str,
+    change: fn(&mut ParkOptions, &dyn HuntingVehicle),
+}
+
+const SETTINGS: &[Setting] = &[
+    Setting {
+        name: "the wagon's settings (`models/src/wagon.rs`, `solver_options`)",
+        alternative: "-",
+        change: |_, _| {},
+    },
+    Setting {
+        name: "halve the step and cap it after a Newton failure (`nonsmooth`)",
+        alternative: "off",
+        change: |o, _| o.nonsmooth = false,
+    },
+    Setting {
+        name: "Newton tolerance 0.1",
+        alternative: "0.03",
+        change: |o, _| o.newton_tol = 0.03,
+    },
+    Setting {
+        name: "keep a factorisation over a 50 % step change (`refactor_drift`)",
+        alternative: "0.2 (the default)",
+        change: |o, _| o.refactor_drift = 0.2,
+    },
+    Setting {
+        name: "friction deformations settled in Newton (`settle_local_states`)",
+        alternative: "off",
+        change: |o, _| o.settle_local_states = false,
+    },
+    Setting {
+        name: "velocity tolerance 1e-4 m/s, rad/s (a wedge's 1e-3 rad/s)",
+        alternative: "50x tighter: 2e-6",
+        change: |o, vehicle| {
+            let atol = o.atol_per_state.as_mut().expect("the wagon's tolerances");
+            for (i, a) in atol.iter_mut().enumerate() {
+                if StateKind::of(&vehicle.state_name(i)) == StateKind::Velocity {
+                    *a /= 50.0;
+                }
+            }
+        },
+    },
+];
+
+fn main() {
+    let case = HuntingCase {
+        speed: 23.0,
+        disturbance: 5e-3,
+        duration: 4.0,
+    };
+    let flange = standard_onset().expect("the flange onset");
+    println!(
+        "| setting (4 s of the main job) | alternative | steps | Newton failures | Jacobians | wall | amplitude, last second |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for setting in SETTINGS {
+        let mut wagon = vehicle::vehicle(vehicle::DEFAULT_MODEL)
+            .and_then(|v| v.build())
+            .expect("the default wagon builds");
+        let mut options = wagon.solver_options();
+        (setting.change)(&mut options, wagon.as_ref());
+        assert!(
+            setting.alternative == "-" || options != wagon.solver_options(),
+            "{}: the alternative changes nothing",
+            setting.name
+        );
+        let r = run_hunting_with(wagon.as_mut(), &case, flange, options, |_| {})
+            .expect("the run completes");
+        let s = &r.summary.solver;
+        println!(
+            "| {} | {} | {} | {} | {} | {:.1} s | {:.2} mm |",
+            setting.name,
+            setting.alternative,
+            s.steps,
+            s.newton_failures,
+            s.jac_evals,
+            r.summary.wall_time_s,
+            r.summary.analysis.last_second_amplitude_m * 1e3
+        );
+    }
+    println!();
+}

@@ -1,0 +1,150 @@
+//! `wagon figures --build-cost`: the build's cost as a new user meets it,
+//! from cold `target/` folders, for docs/performance.md's Build table.
+//! Each commit is cloned from this repository into its own folder under
+//! `--out` and its crates fetched first (`cargo fetch`), so that no timing
+//! holds a download. The two commits build one after the other on the same
+//! machine, so their ratio compares like with like on a machine whose
+//! speed drifts.
+
+use super::CliError;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// The compiled model edited for the rebuild, and the edit: a damping of
+/// the constant-contact side bearings.
+pub const EDITED_FILE: &str = "models/src/wagon_variants.rs";
+pub const EDIT_FROM: &str = "cc: 15 kN s/m";
+pub const EDIT_TO: &str = "cc: 16 kN s/m";
+
+/// A cargo command's wall time and the crates it compiled.
+struct Built {
+    seconds: f64,
+    compiled: Vec<String>,
+}
+
+/// Runs `cargo args` in `dir`, failing with cargo's own message.
+fn cargo(dir: &Path, args: &[&str]) -> Result<Built, CliError> {
+    let line = format!("cargo {}", args.join(" "));
+    eprintln!("figures: {} $ {line}", dir.display());
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let started = Instant::now();
+    let output = Command::new(cargo)
+        .args(args)
+        .current_dir(dir)
+        // The clone's own target folder, whatever the caller's is.
+        .env_remove("CARGO_TARGET_DIR")
+        .output()
+        .map_err(|e| CliError::Failed(format!("{line}: {e}")))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let log = String::from_utf8_lossy(&output.stderr);
+    if !output.status.success() {
+        let tail: Vec<&str> = log.lines().rev().take(20).collect();
+        return Err(CliError::Failed(format!(
+            "{line} in {} failed:\n{}",
+            dir.display(),
+            tail.into_iter().rev().collect::<Vec<_>>().join("\n")
+        )));
+    }
+    let compiled = log
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("Compiling "))
+        .filter_map(|l| l.split_whitespace().next())
+        .map(str::to_string)
+        .collect();
+    Ok(Built { seconds, compiled })
+}
+
+fn git(dir: &Path, args: &[&str]) -> Result<String, CliError> {
+    let output = Command::new("git")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .map_err(|e| CliError::Failed(format!("git {}: {e}", args.join(" "))))?;
+    if !output.status.success() {
+        return Err(CliError::BadInput(format!(
+            "git {} in {}: {}",
+            args.join(" "),
+            dir.display(),
+            String::from_utf8_lossy(&output.stderr).trim()
+        )));
+    }
+    Ok(String::from_utf8_lossy(&output.stdout).trim().to_string())
+}
+
+/// A fresh clone of `root` at `commit` in `dir`, its crates fetched.
+fn clone_at(root: &Path, commit: &str, dir: &Path) -> Result<(), CliError> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", dir.display())))?;
+    }
+    let target = dir.to_string_lossy();
+    git(root, &["clone", "-q", "--no-checkout", ".", &target])?;
+    git(dir, &["checkout", "-q", commit])?;
+    cargo(dir, &["fetch"])?;
+    Ok(())
+}
+
+/// Measures the build of `old` and of this repository's HEAD, and returns
+/// the figures as the summary the Build table is written from.
+pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
+    let old = git(
+        root,
+        &["rev-parse", "--short=10", &format!("{old}^{{commit}}")],
+    )
+    .map_err(|e| CliError::BadInput(format!("--old {old}: not a commit here ({e:?})")))?;
+    let new = git(root, &["rev-parse", "--short=10", "HEAD"])?;
+    if !git(root, &["status", "--porcelain", "--untracked-files=no"])?.is_empty() {
+        eprintln!("figures: the working tree has changes; the build measures the commit {new}");
+    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::BadInput(format!("--out: cannot create {}: {e}", out.display())))?;
+    let out = out
+        .canonicalize()
+        .map_err(|e| CliError::Failed(format!("{}: {e}", out.display())))?;
+    let (old_dir, new_dir): (PathBuf, PathBuf) = (out.join("old"), out.join("new"));
+    clone_at(root, &old, &old_dir)?;
+    clone_at(root, &new, &new_dir)?;
+    let program = ["build", "--release", "-p", "wagon"];
+    let old_first = cargo(&old_dir, &program)?;
+    let new_first = cargo(&new_dir, &program)?;
+
+    let edited = new_dir.join(EDITED_FILE);
+    let text = std::fs::read_to_string(&edited)
+        .map_err(|e| CliError::Failed(format!("{}: {e}", edited.display())))?;
+    if !text.contains(EDIT_FROM) {
+        return Err(CliError::Failed(format!(
+            "{EDITED_FILE} has no `{EDIT_FROM}` to edit; change build_cost.rs's edit"
+        )));
+    }
+    std::fs::write(&edited, text.replacen(EDIT_FROM, EDIT_TO, 1))
+        .map_err(|e| CliError::Failed(format!("{}: {e}", edited.display())))?;
+    let rebuild = cargo(&new_dir, &program)?;
+
+    let tests = cargo(&new_dir, &["test", "--workspace", "--release", "--no-run"])?;
+    let main_after_tests = cargo(&new_dir, &program)?;
+    let one_test = cargo(
+        &new_dir,
+        &[
+            "test",
+            "--release",
+            "-p",
+            "models",
+            "--test",
+            "rig_snapshot",
+            "--no-run",
+        ],
+    )?;
+    let figures = |b: &Built| json!({ "seconds": b.seconds, "compiled": b.compiled });
+    Ok(json!({
+        "old": old,
+        "new": new,
+        "first_build_old": figures(&old_first),
+        "first_build_new": figures(&new_first),
+        "rebuild_after_edit": figures(&rebuild),
+        "test_build_after_edit": figures(&tests),
+        "main_after_tests": figures(&main_after_tests),
+        "one_test_package": figures(&one_test),
+    }))
+}
