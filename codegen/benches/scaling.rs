@@ -244,7 +244,7 @@ fn report() {
     row(
         "repeated components",
         format!(
-            "{} kernels of {kernel_ops} operations in all, {instances} calls ({} operations evaluated); straight-line: {} operations",
+            "kernels: {} of {kernel_ops} operations in all, called {instances} times ({} operations evaluated); straight-line: {} operations",
             layout.kernels().len(),
             layout.kernel_ops_run(),
             layout.straight_ops(&program)

@@ -208,6 +208,21 @@ const TABLE: &[(&[&str], &str)] = &[
     (&["hunting", "--backend", "quantum"], "--backend"),
     (&["hunting", "--model", "no/such/file.model"], "--model"),
     (&["figures", "--quick", "--docs", "no/such/docs"], "--docs"),
+    (
+        &["figures", "--bench", "--only", "bench-nope"],
+        "--only bench-nope",
+    ),
+    (
+        &[
+            "figures",
+            "--build-cost",
+            "--old",
+            "no-such-commit",
+            "--docs",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"),
+        ],
+        "--old no-such-commit",
+    ),
 ];
 
 /// Runs `args` with `--out out` and checks that it is refused naming `flag`.

@@ -93,7 +93,13 @@ pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
         root,
         &["rev-parse", "--short=10", &format!("{old}^{{commit}}")],
     )
-    .map_err(|e| CliError::BadInput(format!("--old {old}: not a commit here ({e:?})")))?;
+    .map_err(|_| {
+        CliError::BadInput(format!(
+            "--old {old}: not a commit of the repository at {}; give a commit or a tag \
+             (`git log --oneline`)",
+            root.display()
+        ))
+    })?;
     let new = git(root, &["rev-parse", "--short=10", "HEAD"])?;
     if !git(root, &["status", "--porcelain", "--untracked-files=no"])?.is_empty() {
         eprintln!("figures: the working tree has changes; the build measures the commit {new}");
