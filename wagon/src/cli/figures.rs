@@ -55,57 +55,22 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-/// A benchmark whose output feeds the documents: divan's table and the
-/// markdown tables its own report prints. Each runs with `--workspace`, so
-/// that its dependencies resolve the features of README's test build and
-/// reuse what it compiled (`-p PACKAGE` alone would compile them again).
-struct Bench {
-    name: &'static str,
-    /// `cargo` arguments that run it.
-    cargo: &'static [&'static str],
-}
-
-const BENCHES: &[Bench] = &[
-    Bench {
-        name: "bench-wagon",
-        cargo: &["bench", "--workspace", "--bench", "wagon"],
-    },
-    Bench {
-        name: "bench-backends",
-        cargo: &["bench", "--workspace", "--bench", "backends"],
-    },
-    Bench {
-        name: "bench-stability",
-        cargo: &["bench", "--workspace", "--bench", "stability"],
-    },
-    Bench {
-        name: "bench-wheel-rail",
-        cargo: &["bench", "--workspace", "--bench", "wheel_rail"],
-    },
-    Bench {
-        name: "bench-contact",
-        cargo: &["bench", "--workspace", "--bench", "contact"],
-    },
-    Bench {
-        name: "bench-solver",
-        cargo: &["bench", "--workspace", "--bench", "solver"],
-    },
-    Bench {
-        name: "bench-scaling",
-        cargo: &["bench", "--workspace", "--bench", "scaling"],
-    },
-    Bench {
-        name: "bench-rig",
-        cargo: &["bench", "--workspace", "--bench", "rig"],
-    },
-    Bench {
-        name: "bench-solvers",
-        cargo: &["bench", "--workspace", "--bench", "solvers"],
-    },
-    Bench {
-        name: "bench-settings",
-        cargo: &["bench", "--workspace", "--bench", "settings"],
-    },
+/// The benchmarks whose output feeds the documents, by name and bench
+/// target: divan's table and the markdown tables a benchmark's own report
+/// prints. Each runs as `cargo bench --workspace --bench TARGET`, so that
+/// its dependencies resolve the features of README's test build and reuse
+/// what it compiled (`-p PACKAGE` alone would compile them again).
+const BENCHES: &[(&str, &str)] = &[
+    ("bench-wagon", "wagon"),
+    ("bench-backends", "backends"),
+    ("bench-stability", "stability"),
+    ("bench-wheel-rail", "wheel_rail"),
+    ("bench-contact", "contact"),
+    ("bench-solver", "solver"),
+    ("bench-scaling", "scaling"),
+    ("bench-rig", "rig"),
+    ("bench-solvers", "solvers"),
+    ("bench-settings", "settings"),
 ];
 
 /// The Build table's baseline: main before the build's levers (four
@@ -407,9 +372,9 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(bad) = args
         .only
         .iter()
-        .find(|o| !BENCHES.iter().any(|b| b.name == o.as_str()))
+        .find(|o| !BENCHES.iter().any(|(name, _)| name == o))
     {
-        let names: Vec<&str> = BENCHES.iter().map(|b| b.name).collect();
+        let names: Vec<&str> = BENCHES.iter().map(|(name, _)| *name).collect();
         return Err(CliError::BadInput(format!(
             "--only {bad}: no such benchmark; the benchmarks are {}",
             names.join(", ")
@@ -539,21 +504,22 @@ fn run_benches(args: &Args) -> Result<Runs, CliError> {
     let root = repository_root(args);
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut runs = Runs::new();
-    for bench in BENCHES
+    for &(name, target) in BENCHES
         .iter()
-        .filter(|b| args.only.is_empty() || args.only.iter().any(|o| o == b.name))
+        .filter(|(name, _)| args.only.is_empty() || args.only.iter().any(|o| o == name))
     {
-        let dir = args.out.join(bench.name);
+        let dir = args.out.join(name);
         fs::create_dir_all(&dir).map_err(|e| {
             CliError::BadInput(format!(
                 "--out: cannot create {}: {e}; give --out a folder that can be written",
                 dir.display()
             ))
         })?;
-        let line = format!("cargo {}", bench.cargo.join(" "));
+        let cargo_args = ["bench", "--workspace", "--bench", target];
+        let line = format!("cargo {}", cargo_args.join(" "));
         eprintln!("figures: {line}");
         let output = Command::new(&cargo)
-            .args(bench.cargo)
+            .args(cargo_args)
             .current_dir(root)
             .stderr(std::process::Stdio::inherit())
             .output()
@@ -586,7 +552,7 @@ fn run_benches(args: &Args) -> Result<Runs, CliError> {
                 .map_err(|e| CliError::Failed(e.to_string()))?
                 .as_bytes(),
         )?;
-        runs.insert(bench.name, value);
+        runs.insert(name, value);
     }
     Ok(runs)
 }
@@ -1358,6 +1324,25 @@ mod tests {
         assert_eq!(d, vec!["document `| x | 1 |`, computed `| x | 1.5 |`"]);
         let d = differences(&DOC[s..e], &rows("1", "2 s")[..1]);
         assert_eq!(d[0], "2 rows in the document, 1 computed");
+    }
+
+    #[test]
+    fn every_benchmark_table_is_written_from_a_benchmark_that_runs() {
+        for block in BLOCKS {
+            if let Source::Bench(name) = block.source {
+                assert!(
+                    BENCHES.iter().any(|(b, _)| *b == name),
+                    "{}: {name} is not in BENCHES",
+                    block.name
+                );
+            }
+        }
+        for &(name, _) in BENCHES {
+            assert!(
+                BLOCKS.iter().any(|b| b.source == Source::Bench(name)),
+                "{name} feeds no table"
+            );
+        }
     }
 
     #[test]
