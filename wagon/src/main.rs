@@ -54,8 +54,9 @@ enum Command {
     /// One HTML page of a results folder: summary tables and plots (hunting,
     /// sweep and stability write theirs).
     Report(cli::report::Args),
-    /// The documented figures (docs/validation.md, docs/performance.md),
-    /// written from the runs that produce them, or checked with --check.
+    /// The documented figures (docs/validation.md, docs/performance.md,
+    /// the benchmark tables of docs/results.md), written from the runs,
+    /// benchmarks and builds that produce them, or checked with --check.
     Figures(cli::figures::Args),
 }
 

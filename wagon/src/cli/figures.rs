@@ -36,7 +36,7 @@ pub struct Args {
     pub bench: bool,
     /// docs/performance.md's Build table instead: clones `--old` and this
     /// repository's HEAD under `--out`, builds each from a cold `target/`
-    /// one after the other, then the rebuilds (about 40 minutes on 2 cores;
+    /// one after the other, then the rebuilds (about 35 minutes on 2 cores;
     /// run it on an otherwise idle machine).
     #[arg(long, conflicts_with_all = ["bench", "check", "quick"])]
     pub build_cost: bool,
