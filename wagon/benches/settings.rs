@@ -1,12 +1,15 @@
-//! The wagon's solver settings against the alternatives they were chosen
-//! over, each on the first 4 s of the main job (23 m/s, 5 mm) on the same
-//! machine in the same run, one run each. The table it prints is
-//! docs/performance.md's "Why the solver is set as it is" (written by
-//! `wagon figures --bench`). Wall time is the run's own, without the
-//! settling, which every setting shares.
+//! The solver settings of the wagon and of the rig against the
+//! alternatives they were chosen over, on the same machine in the same
+//! run, one run each: the wagon on the first 4 s of the main job (23 m/s,
+//! 5 mm), the rig on 10 s of its vertical empty case at 58 MN/m. The
+//! tables it prints are docs/performance.md's "Why the solver is set as it
+//! is" and docs/results.md's rig settings (written by `wagon figures
+//! --bench`). Wall time is the run's own, without the settling, which
+//! every setting shares.
 //!
 //! Run: `cargo bench -p wagon --bench settings`
 
+use models::rig::{self, Direction, Load, RigCase};
 use models::wagon::StateKind;
 use runtime::solver::ParkOptions;
 use wagon::flange::standard_onset;
@@ -60,7 +63,67 @@ const SETTINGS: &[Setting] = &[
     },
 ];
 
+/// The rig's settings and their alternatives.
+const RIG_SETTINGS: &[(&str, &str, fn(&mut ParkOptions))] = &[
+    (
+        "the rig's settings (`models/src/rig.rs`, `solver_options`)",
+        "-",
+        |_| {},
+    ),
+    (
+        "Newton matrix condensed onto the wedges' speeds (`condense`)",
+        "off: faer's sparse LU",
+        |o| o.condense = false,
+    ),
+    (
+        "no step cap after a Newton failure (`nonsmooth` off)",
+        "on, as the wagon",
+        |o| o.nonsmooth = true,
+    ),
+    (
+        "friction deformations settled in Newton (`settle_local_states`)",
+        "off",
+        |o| o.settle_local_states = false,
+    ),
+];
+
 fn main() {
+    wagon_settings();
+    rig_settings();
+}
+
+fn rig_settings() {
+    let case = RigCase {
+        kc: 58e6,
+        duration: 10.0,
+        ..RigCase::new(Direction::Vertical, Load::Empty)
+    };
+    println!(
+        "| rig setting (10 s vertical empty, 58 MN/m) | alternative | steps | Newton failures | Jacobians | wall | energy per cycle |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for (name, alternative, change) in RIG_SETTINGS {
+        let mut options = rig::solver_options();
+        change(&mut options);
+        assert!(
+            *alternative == "-" || options != rig::solver_options(),
+            "{name}: the alternative changes nothing"
+        );
+        let r = rig::run_with(&case, &options, |_| {}).expect("the rig runs");
+        let s = &r.summary.solver;
+        println!(
+            "| {name} | {alternative} | {} | {} | {} | {:.2} s | {:.3} J |",
+            s.steps,
+            s.newton_failures,
+            s.jac_evals,
+            r.summary.wall_time,
+            r.summary.dissipated_energy_per_cycle
+        );
+    }
+    println!();
+}
+
+fn wagon_settings() {
     let case = HuntingCase {
         speed: 23.0,
         disturbance: 5e-3,

@@ -307,6 +307,13 @@ const BLOCKS: &[Block] = &[
         rows: |runs| printed_table(runs, "bench-settings", SOLVER_SETTINGS),
     },
     Block {
+        name: "bench-rig-settings",
+        doc: "results.md",
+        source: Source::Bench("bench-settings"),
+        header: RIG_SETTINGS,
+        rows: |runs| printed_table(runs, "bench-settings", RIG_SETTINGS),
+    },
+    Block {
         name: "bench-rig",
         doc: "results.md",
         source: Source::Bench("bench-rig"),
@@ -352,6 +359,15 @@ const SOLVER_SETTINGS: &[&str] = &[
     "Jacobians",
     "wall",
     "amplitude, last second",
+];
+const RIG_SETTINGS: &[&str] = &[
+    "rig setting (10 s vertical empty, 58 MN/m)",
+    "alternative",
+    "steps",
+    "Newton failures",
+    "Jacobians",
+    "wall",
+    "energy per cycle",
 ];
 const RIG_STEPS: &[&str] = &["Kc", "steps", "rejected", "mean step [ms]"];
 
