@@ -7,8 +7,8 @@
 //! nothing and fails when a documented figure differs from what the code
 //! now computes (README's test command runs it on the quick cases).
 //! `--bench` runs the benchmarks behind docs/performance.md's and
-//! docs/results.md's benchmark tables instead (`cargo bench`, about half
-//! an hour on a quiet machine; `--only` picks some) and writes those tables
+//! docs/results.md's benchmark tables instead (`cargo bench`, about ten
+//! minutes on a quiet machine; `--only` picks some) and writes those tables
 //! from divan's results and the tables the benchmarks print.
 
 use super::CliError;
@@ -1049,36 +1049,49 @@ fn bench_stability_rows(runs: &Runs) -> Result<Vec<Row>, String> {
 const WHEEL_RAIL_STATES: f64 = 64.0;
 
 fn bench_wheel_rail_rows(runs: &Runs) -> Result<Vec<Row>, String> {
-    let n = |bench: &str| {
+    let per_wheelset = |bench: &str| {
         number(runs, "bench-wheel-rail", &format!("{bench}.median_s"))
             .map(|t| t / WHEEL_RAIL_STATES)
     };
-    let base = n("baseline_wheelset_linear_kalker")?;
-    [
-        (
-            "baseline: search + Hertz + Kalker's linear law",
-            "baseline_wheelset_linear_kalker",
-        ),
-        (
-            "search + Hertz + FASTSIM 10 x 20 (both wheels, all patches)",
-            "wheelset_fastsim_10x20",
-        ),
-        ("FASTSIM 40 x 80 cells", "wheelset_fastsim_40x80"),
-        (
-            "10 x 20 with the 6 x 12 partials",
-            "wheelset_fastsim_10x20_with_jacobian",
-        ),
-    ]
-    .into_iter()
-    .map(|(label, bench)| {
-        let t = n(bench)?;
-        Ok(timing_row(vec![
-            label.to_string(),
-            time(t),
-            format!("{:.2}", t / base),
-        ]))
-    })
-    .collect()
+    ratio_rows(
+        &[
+            (
+                "baseline: search + Hertz + Kalker's linear law",
+                "baseline_wheelset_linear_kalker",
+            ),
+            (
+                "search + Hertz + FASTSIM 10 x 20 (both wheels, all patches)",
+                "wheelset_fastsim_10x20",
+            ),
+            ("FASTSIM 40 x 80 cells", "wheelset_fastsim_40x80"),
+            (
+                "10 x 20 with the 6 x 12 partials",
+                "wheelset_fastsim_10x20_with_jacobian",
+            ),
+        ],
+        per_wheelset,
+        2,
+    )
+}
+
+/// Rows of `(label, benchmark)`: the benchmark's time by `time_of` and its
+/// ratio to the first row's, the baseline, with `digits` decimals.
+fn ratio_rows(
+    rows: &[(&str, &str)],
+    time_of: impl Fn(&str) -> Result<f64, String>,
+    digits: usize,
+) -> Result<Vec<Row>, String> {
+    let base = time_of(rows[0].1)?;
+    rows.iter()
+        .map(|&(label, bench)| {
+            let t = time_of(bench)?;
+            Ok(timing_row(vec![
+                label.to_string(),
+                time(t),
+                format!("{:.digits$}", t / base),
+            ]))
+        })
+        .collect()
 }
 
 fn build_cost_rows(runs: &Runs) -> Result<Vec<Row>, String> {
@@ -1225,27 +1238,20 @@ const CONTACT_POINTS: f64 = 1024.0;
 fn bench_contact_rows(runs: &Runs) -> Result<Vec<Row>, String> {
     let per_point =
         |prefix: &str| median_by_prefix(runs, "bench-contact", prefix).map(|t| t / CONTACT_POINTS);
-    let base = per_point("baseline_normal_spring_damper")?;
-    [
-        (
-            "baseline: the normal spring-damper alone",
-            "baseline_normal_spring_damper",
-        ),
-        ("stuck (elastic bristles)", "point_plane/(\"stuck\""),
-        ("presliding band", "point_plane/(\"presliding\""),
-        ("sliding", "point_plane/(\"sliding\""),
-        ("out of contact", "point_plane/(\"open\""),
-    ]
-    .into_iter()
-    .map(|(label, prefix)| {
-        let t = per_point(prefix)?;
-        Ok(timing_row(vec![
-            label.to_string(),
-            time(t),
-            format!("{:.1}", t / base),
-        ]))
-    })
-    .collect()
+    ratio_rows(
+        &[
+            (
+                "baseline: the normal spring-damper alone",
+                "baseline_normal_spring_damper",
+            ),
+            ("stuck (elastic bristles)", "point_plane/(\"stuck\""),
+            ("presliding band", "point_plane/(\"presliding\""),
+            ("sliding", "point_plane/(\"sliding\""),
+            ("out of contact", "point_plane/(\"open\""),
+        ],
+        per_point,
+        1,
+    )
 }
 
 /// The rig's 10 s driven after its 0.05 s settling phase.
