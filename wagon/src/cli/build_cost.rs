@@ -56,7 +56,8 @@ fn cargo(dir: &Path, args: &[&str]) -> Result<Built, CliError> {
     Ok(Built { seconds, compiled })
 }
 
-fn git(dir: &Path, args: &[&str]) -> Result<String, CliError> {
+/// `git args` in `dir`: its output, trimmed, or git's message.
+pub(super) fn git(dir: &Path, args: &[&str]) -> Result<String, CliError> {
     let output = Command::new("git")
         .args(args)
         .current_dir(dir)

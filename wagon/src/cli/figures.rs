@@ -592,14 +592,8 @@ const PRINTED_TABLES: &str = "printed_tables";
 
 /// The commit of the documents' working tree, as `git` names it.
 fn commit(docs: &Path) -> String {
-    Command::new("git")
-        .args(["rev-parse", "--short=10", "HEAD"])
-        .current_dir(docs)
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
+    super::build_cost::git(docs, &["rev-parse", "--short=10", "HEAD"])
+        .unwrap_or_else(|_| "unknown".to_string())
 }
 
 fn begin_marker(name: &str) -> String {
