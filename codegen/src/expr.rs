@@ -84,6 +84,21 @@ impl Node {
         };
         list.into_iter().take(n)
     }
+
+    /// The node with each operand `c` replaced by `f(c)`.
+    pub fn map_children(self, f: impl Fn(ExprId) -> ExprId) -> Node {
+        match self {
+            Node::Const(_) | Node::Input { .. } => self,
+            Node::Unary(op, a) => Node::Unary(op, f(a)),
+            Node::Binary(op, a, b) => Node::Binary(op, f(a), f(b)),
+            Node::Powi(a, n) => Node::Powi(f(a), n),
+            Node::Select { cond, a, b } => Node::Select {
+                cond: f(cond),
+                a: f(a),
+                b: f(b),
+            },
+        }
+    }
 }
 
 /// The sign function of the engine: 1 for x > 0, -1 for x < 0, x itself for

@@ -28,10 +28,8 @@ enum Dependence {
     Other,
 }
 
-/// Lifts the largest parameter-only subexpressions of `programs` (lists of
-/// roots) out of them. Parameters are the inputs `(arg, i)` with `i <
-/// n_params`; a parameter read alone is left in place.
-pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]]) -> Hoisted {
+/// What each node of `g` depends on.
+fn dependence(g: &Graph, arg: usize, n_params: usize) -> Vec<Dependence> {
     let n = g.len();
     let mut dep = vec![Dependence::None; n];
     for i in 0..n {
@@ -55,6 +53,24 @@ pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]])
                 }),
         };
     }
+    dep
+}
+
+/// Whether each node of `g` depends on more than the parameters and
+/// constants: the nodes [`hoist`] leaves in the programs.
+pub fn varies(g: &Graph, arg: usize, n_params: usize) -> Vec<bool> {
+    dependence(g, arg, n_params)
+        .into_iter()
+        .map(|d| d == Dependence::Other)
+        .collect()
+}
+
+/// Lifts the largest parameter-only subexpressions of `programs` (lists of
+/// roots) out of them. Parameters are the inputs `(arg, i)` with `i <
+/// n_params`; a parameter read alone is left in place.
+pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]]) -> Hoisted {
+    let n = g.len();
+    let dep = dependence(g, arg, n_params);
     let is_lifted_kind = |g: &Graph, e: ExprId, dep: &[Dependence]| {
         dep[e.index()] == Dependence::Params && !matches!(g.node(e), Node::Input { .. })
     };
@@ -82,7 +98,9 @@ pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]])
             derived.push(e);
             g.input(arg, n_params + derived.len() - 1)
         } else if dep[i] == Dependence::Other {
-            let node = remap(*g.node(e), &map);
+            let node = g.node(e).map_children(|c| {
+                map[c.index()].expect("operands are rewritten before their parents")
+            });
             g.rebuild(node)
         } else {
             e
@@ -97,22 +115,6 @@ pub fn hoist(g: &mut Graph, arg: usize, n_params: usize, programs: &[&[ExprId]])
         })
         .collect();
     Hoisted { derived, roots }
-}
-
-/// `node` with its operands replaced through `map`.
-fn remap(node: Node, map: &[Option<ExprId>]) -> Node {
-    let m = |e: ExprId| map[e.index()].expect("operands are rewritten before their parents");
-    match node {
-        Node::Const(_) | Node::Input { .. } => node,
-        Node::Unary(op, a) => Node::Unary(op, m(a)),
-        Node::Binary(op, a, b) => Node::Binary(op, m(a), m(b)),
-        Node::Powi(a, k) => Node::Powi(m(a), k),
-        Node::Select { cond, a, b } => Node::Select {
-            cond: m(cond),
-            a: m(a),
-            b: m(b),
-        },
-    }
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ pub mod mechanics;
 pub mod model_emit;
 pub mod program;
 pub mod repeat;
+pub mod stage;
 
 use proc_macro2::TokenStream;
 

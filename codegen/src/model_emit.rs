@@ -2,7 +2,7 @@
 //! `runtime::System`, its `Params` struct, and the straight-line programs.
 
 use crate::emit::emit_function;
-use crate::mechanics::{CompiledModel, LawKind, ARG_NAMES};
+use crate::mechanics::{CompiledModel, LawKind, ARG_M, ARG_NAMES};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -81,7 +81,6 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
     let progs = [
         ("law_inputs", &m.law_inputs),
         ("rhs", &m.rhs),
-        ("jacobian", &m.jacobian),
         ("initial_state", &m.initial_state),
         ("outputs", &m.outputs),
         ("derived_params", &m.derived_params),
@@ -90,12 +89,39 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
     let scratch_len = progs
         .iter()
         .map(|(_, p)| p.scratch_len())
+        .chain([m.jacobian.scratch_len()])
         .max()
         .unwrap_or(0);
-    let functions: Vec<TokenStream> = progs
+    let mut functions: Vec<TokenStream> = progs
         .iter()
-        .map(|(n, p)| emit_function(p, n, &ARG_NAMES, MAX_OPS_PER_FN))
+        .map(|(n, p)| emit_function(p, n, &ARG_NAMES[..ARG_M], MAX_OPS_PER_FN))
         .collect();
+    // The Jacobian's stages: `jacobian_stage0`, ..., then `jacobian`, each
+    // reading the earlier stages' values as `m`.
+    let offsets = m.jacobian.mid_offsets();
+    let last = m.jacobian.stages.len() - 1;
+    let mid_len = m.jacobian.mid_len();
+    let mut stage_calls = Vec::new();
+    for (k, stage) in m.jacobian.stages.iter().enumerate() {
+        let name = if k == last {
+            "jacobian".to_string()
+        } else {
+            format!("jacobian_stage{k}")
+        };
+        functions.push(emit_function(stage, &name, &ARG_NAMES, MAX_OPS_PER_FN));
+        let f = format_ident!("{}", name);
+        let (start, end) = (offsets[k], offsets.get(k + 1).copied().unwrap_or(0));
+        stage_calls.push(if k == last {
+            quote! {
+                #module::#f(&[t], y, p, w, d, &self.jacobian_mid, values, &mut self.scratch);
+            }
+        } else {
+            quote! {
+                let (done, rest) = self.jacobian_mid.split_at_mut(#start);
+                #module::#f(&[t], y, p, w, d, done, &mut rest[..#end - #start], &mut self.scratch);
+            }
+        });
+    }
 
     // CSC pattern.
     let mut col_ptr = vec![0usize; n_states + 1];
@@ -166,6 +192,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             law_inputs: ::std::vec::Vec<f64>,
             law_outputs: ::std::vec::Vec<f64>,
             law_partials: ::std::vec::Vec<f64>,
+            /// The Jacobian's earlier stages' values.
+            jacobian_mid: ::std::vec::Vec<f64>,
             scratch: ::std::vec::Vec<f64>,
             /// The programs' `p`: the parameters as last seen, then the
             /// values derived from them alone.
@@ -277,6 +305,7 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
                     law_inputs: vec![0.0; #nu],
                     law_outputs: vec![0.0; #nw],
                     law_partials: vec![0.0; #nd],
+                    jacobian_mid: vec![0.0; #mid_len],
                     scratch: vec![0.0; #scratch_len],
                     // NaN never equals a parameter: the first call derives.
                     parameter_values: vec![f64::NAN; #n_values],
@@ -367,7 +396,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
                 ::runtime::laws::evaluate(
                     &self.laws, &self.law_inputs, &mut self.law_outputs, Some(&mut self.law_partials),
                 );
-                #module::jacobian(&[t], y, p, &self.law_outputs, &self.law_partials, values, &mut self.scratch);
+                let (w, d) = (&self.law_outputs, &self.law_partials);
+                #(#stage_calls)*
             }
 
             #settle

@@ -18,28 +18,32 @@ use runtime::system::{rigid_bodies, RigidBody, SparsityPattern, System};
 /// The programs run on every rhs, Jacobian and output evaluation, which
 /// the JIT compiles; the others (initial state, derived parameters, body
 /// inertias) run once per parameter change and stay on the interpreter.
+/// The Jacobian's stages follow, from [`JACOBIAN`] on.
 #[derive(Clone, Copy)]
 enum Kernel {
     LawInputs,
     Rhs,
-    Jacobian,
     Outputs,
 }
 
-const KERNELS: [Kernel; 4] = [
-    Kernel::LawInputs,
-    Kernel::Rhs,
-    Kernel::Jacobian,
-    Kernel::Outputs,
-];
+/// The kernel number of the Jacobian's first stage.
+const JACOBIAN: usize = 3;
 
-fn program(model: &CompiledModel, kernel: Kernel) -> &Program {
-    match kernel {
-        Kernel::LawInputs => &model.law_inputs,
-        Kernel::Rhs => &model.rhs,
-        Kernel::Jacobian => &model.jacobian,
-        Kernel::Outputs => &model.outputs,
+/// Kernel number `k`: a [`Kernel`], or a stage of the Jacobian.
+fn program(model: &CompiledModel, k: usize) -> &Program {
+    match k {
+        0 => &model.law_inputs,
+        1 => &model.rhs,
+        2 => &model.outputs,
+        _ => &model.jacobian.stages[k - JACOBIAN],
     }
+}
+
+/// The kernels in their numbering.
+fn programs(model: &CompiledModel) -> Vec<&Program> {
+    (0..JACOBIAN + model.jacobian.stages.len())
+        .map(|k| program(model, k))
+        .collect()
 }
 
 /// How the kernels run.
@@ -62,6 +66,8 @@ pub struct RunTimeModel {
     pattern: SparsityPattern,
     kernels: Kernels,
     scratch: Vec<f64>,
+    /// The Jacobian's earlier stages' values.
+    mid: Vec<f64>,
     u: Vec<f64>,
     w: Vec<f64>,
     d: Vec<f64>,
@@ -75,8 +81,7 @@ impl RunTimeModel {
 
     /// The model with its kernels compiled to machine code (Cranelift).
     pub fn jit(model: CompiledModel) -> Result<Self, JitError> {
-        let programs: Vec<&Program> = KERNELS.iter().map(|&k| program(&model, k)).collect();
-        let compiled = jit::compile(&programs)?;
+        let compiled = jit::compile(&programs(&model))?;
         Ok(Self::with_kernels(model, Kernels::Jit(compiled)))
     }
 
@@ -84,14 +89,15 @@ impl RunTimeModel {
         let n = model.state_names.len();
         let pattern = SparsityPattern::from_entries(n, model.pattern.iter().copied());
         let params: Vec<f64> = model.params.iter().map(|p| p.default).collect();
-        let scratch_len = KERNELS
+        let scratch_len = programs(&model)
             .iter()
-            .map(|&k| program(&model, k).scratch_len())
+            .map(|p| p.scratch_len())
             .max()
             .unwrap_or(0);
         Self {
             values: model.parameter_values(&params),
             scratch: vec![0.0; scratch_len],
+            mid: vec![0.0; model.jacobian.mid_len()],
             u: vec![0.0; model.n_law_inputs],
             w: vec![0.0; model.n_law_outputs],
             d: vec![0.0; model.n_law_partials],
@@ -132,20 +138,18 @@ impl RunTimeModel {
         }
     }
 
-    /// Runs `kernel` on `(t, y, p, w, d)` into `out`.
+    /// Runs kernel number `kernel` on `args` into `out`.
     fn run(
         kernels: &Kernels,
         model: &CompiledModel,
         scratch: &mut [f64],
-        kernel: Kernel,
-        args: [&[f64]; 5],
+        kernel: usize,
+        args: &[&[f64]],
         out: &mut [f64],
     ) {
         match kernels {
-            Kernels::Interpreter => program(model, kernel).eval_with_scratch(&args, out, scratch),
-            Kernels::Jit(programs) => {
-                programs[kernel as usize].eval_with_scratch(&args, out, scratch)
-            }
+            Kernels::Interpreter => program(model, kernel).eval_with_scratch(args, out, scratch),
+            Kernels::Jit(programs) => programs[kernel].eval_with_scratch(args, out, scratch),
         }
     }
 
@@ -157,8 +161,8 @@ impl RunTimeModel {
             &self.kernels,
             &self.model,
             &mut self.scratch,
-            Kernel::LawInputs,
-            args,
+            Kernel::LawInputs as usize,
+            &args,
             &mut self.u,
         );
     }
@@ -180,8 +184,8 @@ impl RunTimeModel {
             &self.kernels,
             &self.model,
             &mut self.scratch,
-            kernel,
-            args,
+            kernel as usize,
+            &args,
             out,
         );
     }
@@ -217,7 +221,13 @@ impl System for RunTimeModel {
 
     fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
         self.laws(t, y, true);
-        self.after_laws(Kernel::Jacobian, t, y, values);
+        let args = [&[t][..], y, &self.values, &self.w, &self.d];
+        let (kernels, model, scratch) = (&self.kernels, &self.model, &mut self.scratch);
+        model
+            .jacobian
+            .run_stages(&args, &mut self.mid, values, |k, args, out| {
+                Self::run(kernels, model, scratch, JACOBIAN + k, args, out)
+            });
     }
 
     fn settle_local_states(&mut self, t: f64, c: f64, psi: &[f64], x: &mut [f64]) -> bool {

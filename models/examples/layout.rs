@@ -9,12 +9,14 @@ use codegen::repeat::Layout;
 
 fn main() {
     let wagon = codegen::compile_source(models::wagon::Wagon::SOURCE).expect("the wagon compiles");
-    let programs = [
-        ("law inputs", &wagon.law_inputs),
-        ("rhs", &wagon.rhs),
-        ("jacobian", &wagon.jacobian),
-        ("outputs", &wagon.outputs),
+    let mut programs = vec![
+        ("law inputs".to_string(), &wagon.law_inputs),
+        ("rhs".to_string(), &wagon.rhs),
+        ("outputs".to_string(), &wagon.outputs),
     ];
+    for (k, stage) in wagon.jacobian.stages.iter().enumerate() {
+        programs.push((format!("jacobian stage {k}"), stage));
+    }
     for (name, program) in programs {
         for max_kernel_ops in [2000, usize::MAX] {
             let layout = Layout::of(program, max_kernel_ops);

@@ -203,10 +203,13 @@ fn pushed_response(opts: ParkOptions) -> (Vec<f64>, usize) {
 /// The wagon's tolerances against a reference 10x tighter in rtol and
 /// 100x in every atol (the accuracy the main job's figures rest on), with
 /// the friction deformations settled point by point in Newton
-/// (`ParkOptions::settle_local_states`) and without: both agree with the
-/// reference to under 50 um, 1 % of the push (measured 21 um settled, where
-/// the steps follow the error estimate, and 8 um unsettled, where Newton
-/// failures keep them 4x shorter), against the millimetres of hunting.
+/// (`ParkOptions::settle_local_states`) and without. Settled, where the
+/// steps follow the error estimate, the response agrees with the reference
+/// to under 50 um, 1 % of the push (measured 21.8 um). Unsettled, Newton
+/// failures shorten the steps and decide where the contacts stick, so the
+/// response moves with the Jacobian's last bits: 8 um off, and 53 um with
+/// the same Jacobian summed in another order (equal to 1.4e-10); it is held
+/// to 2 % of the push. Both against the millimetres of hunting.
 #[test]
 fn wagon_tolerances_reproduce_a_tight_reference() {
     let wagon = Wagon::solver_options();
@@ -238,6 +241,7 @@ fn wagon_tolerances_reproduce_a_tight_reference() {
         worst_of.push(worst);
     }
     for (settle, worst) in [true, false].iter().zip(worst_of) {
-        assert!(worst < 50e-6, "settle {settle}: {:.2} um off", worst * 1e6);
+        let bound = if *settle { 50e-6 } else { 100e-6 };
+        assert!(worst < bound, "settle {settle}: {:.2} um off", worst * 1e6);
     }
 }

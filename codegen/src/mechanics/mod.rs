@@ -25,7 +25,8 @@
 //! * `jacobian(t, y, p, w, d) -> values` in CSC order, by the chain rule
 //!   `df/dy + df/dw * d * du/dy`, all symbolic except the law partials.
 //!
-//! Program arguments are always, in order: `t` (length 1), `y`, `p`, `w`, `d`;
+//! Program arguments are always, in order: `t` (length 1), `y`, `p`, `w`, `d`,
+//! and for the Jacobian's later stages `m`, the earlier stages' values;
 //! `p` holds the parameters and then the values derived from them alone
 //! (`derived_params`, see `crate::hoist`).
 
@@ -37,7 +38,8 @@ mod vec3;
 use crate::expr::{ExprId, Graph};
 use crate::ir::{self, Expr, Joint, Model};
 use crate::program::Program;
-use std::collections::BTreeMap;
+use crate::stage::Staged;
+use std::collections::{BTreeMap, HashMap};
 
 pub use kinematics::rotation_order_name;
 
@@ -47,7 +49,9 @@ pub const ARG_Y: usize = 1;
 pub const ARG_P: usize = 2;
 pub const ARG_W: usize = 3;
 pub const ARG_D: usize = 4;
-pub const ARG_NAMES: [&str; 5] = ["t", "y", "p", "w", "d"];
+/// The values of a staged program's earlier stages ([`Staged`]).
+pub const ARG_M: usize = 5;
+pub const ARG_NAMES: [&str; 6] = ["t", "y", "p", "w", "d", "m"];
 
 pub use model_core::laws::{LawCall, LawKind};
 
@@ -66,8 +70,10 @@ pub struct CompiledModel {
     pub n_law_partials: usize,
     pub law_inputs: Program,
     pub rhs: Program,
-    /// Jacobian values in the CSC order of `pattern`.
-    pub jacobian: Program,
+    /// Jacobian values in the CSC order of `pattern`, in four stages: the
+    /// values several laws' blocks read, what each law's factors compute
+    /// alone, the laws' blocks, the sums.
+    pub jacobian: Staged,
     /// `(row, col)` of every structurally nonzero Jacobian entry, sorted by
     /// column then row (CSC order).
     pub pattern: Vec<(usize, usize)>,
@@ -221,42 +227,105 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         f[*state] = *w;
     }
 
-    // Jacobian by the chain rule through the laws.
+    // Jacobian by the chain rule through the laws, in three stages (see
+    // `Staged`): the factors every law's block reads (du/dy, df/dw), then
+    // each law's block df/dw d du/dy from those factors alone, so that equal
+    // laws have equal blocks and run as one kernel, then the sums.
     let y_leaves: Vec<ExprId> = (0..n).map(|i| cx.y(i)).collect();
     let w_leaves: Vec<ExprId> = (0..forces.n_w).map(|k| cx.g.input(ARG_W, k)).collect();
     let mut entries: BTreeMap<(usize, usize), Vec<ExprId>> = BTreeMap::new();
     for (i, j, e) in crate::diff::jacobian(&mut cx.g, &f, &y_leaves) {
         entries.entry((i, j)).or_default().push(e);
     }
-    // dw_k/dy_j = sum_l d_kl du_l/dy_j, per law.
     // Parameter inputs of the laws do not depend on y: they drop out here.
     let u_all = forces.u.clone();
-    let du = crate::diff::jacobian(&mut cx.g, &u_all, &y_leaves);
     let mut du_by_input: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); u_all.len()];
-    for (l, j, e) in du {
+    for (l, j, e) in crate::diff::jacobian(&mut cx.g, &u_all, &y_leaves) {
         du_by_input[l].push((j, e));
     }
-    let mut dw_dy: Vec<BTreeMap<usize, Vec<ExprId>>> = vec![BTreeMap::new(); forces.n_w];
+    let mut dfdw_by_output: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); forces.n_w];
+    for (i, k, e) in crate::diff::jacobian(&mut cx.g, &f, &w_leaves) {
+        dfdw_by_output[k].push((i, e));
+    }
+    // The factors of each law's block: its du/dy and df/dw, split at the
+    // values several laws read (their bodies' kinematics, stage 0) from
+    // what each law computes alone (stage 1).
+    let is_leaf = |g: &Graph, e: ExprId| g.node(e).children().next().is_none();
+    let mut law_factors: Vec<Vec<ExprId>> = Vec::with_capacity(forces.laws.len());
     for law in &forces.laws {
-        for i in 0..law.n_outputs {
+        let du = (0..law.n_kinematic).flat_map(|l| &du_by_input[law.u_offset + l]);
+        let dfdw = (0..law.n_outputs).flat_map(|k| &dfdw_by_output[law.w_offset + k]);
+        let mut mine: Vec<ExprId> = du.chain(dfdw).map(|&(_, e)| e).collect();
+        mine.retain(|&e| !is_leaf(&cx.g, e));
+        let mut seen = std::collections::HashSet::new();
+        mine.retain(|e| seen.insert(*e));
+        law_factors.push(mine);
+    }
+    let varies = crate::hoist::varies(&cx.g, ARG_P, model.params.len());
+    let invariant = |e: ExprId| !varies[e.index()];
+    let (shared, own) =
+        crate::stage::split_shared(&mut cx.g, &law_factors, &invariant, ARG_M, 0);
+    let mut own_values: Vec<ExprId> = Vec::new();
+    let mut own_leaf: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut factor_leaf: Vec<HashMap<ExprId, ExprId>> = Vec::with_capacity(forces.laws.len());
+    for (originals, rebuilt) in law_factors.iter().zip(own) {
+        let mut map = HashMap::new();
+        for (&e, r) in originals.iter().zip(rebuilt) {
+            let leaf = if is_leaf(&cx.g, r) {
+                r
+            } else {
+                *own_leaf.entry(r).or_insert_with(|| {
+                    own_values.push(r);
+                    cx.g.input(ARG_M, shared.len() + own_values.len() - 1)
+                })
+            };
+            map.insert(e, leaf);
+        }
+        factor_leaf.push(map);
+    }
+    let factor = |law: usize, e: ExprId| factor_leaf[law].get(&e).copied().unwrap_or(e);
+    // Stage 2: each law's block.
+    let mut law_blocks: Vec<((usize, usize), ExprId)> = Vec::new();
+    for (n_law, law) in forces.laws.iter().enumerate() {
+        // dw_k/dy_j = sum_l d_kl du_l/dy_j
+        let mut dw_dy: Vec<BTreeMap<usize, Vec<ExprId>>> = vec![BTreeMap::new(); law.n_outputs];
+        for (k, row) in dw_dy.iter_mut().enumerate() {
             for l in 0..law.n_kinematic {
-                let dkl = cx.g.input(ARG_D, law.d_offset + i * law.n_kinematic + l);
+                let dkl = cx.g.input(ARG_D, law.d_offset + k * law.n_kinematic + l);
                 for &(j, e) in &du_by_input[law.u_offset + l] {
-                    let term = cx.g.mul(dkl, e);
-                    dw_dy[law.w_offset + i].entry(j).or_default().push(term);
+                    let term = cx.g.mul(dkl, factor(n_law, e));
+                    row.entry(j).or_default().push(term);
                 }
             }
         }
-    }
-    let dw_dy: Vec<Vec<(usize, ExprId)>> = dw_dy
-        .into_iter()
-        .map(|m| m.into_iter().map(|(j, t)| (j, cx.g.sum(&t))).collect())
-        .collect();
-    for (i, k, dfdw) in crate::diff::jacobian(&mut cx.g, &f, &w_leaves) {
-        for &(j, dwdy) in &dw_dy[k] {
-            let term = cx.g.mul(dfdw, dwdy);
-            entries.entry((i, j)).or_default().push(term);
+        let mut block: BTreeMap<(usize, usize), Vec<ExprId>> = BTreeMap::new();
+        for (k, row) in dw_dy.into_iter().enumerate() {
+            let row: Vec<(usize, ExprId)> =
+                row.into_iter().map(|(j, t)| (j, cx.g.sum(&t))).collect();
+            for &(i, dfdw) in &dfdw_by_output[law.w_offset + k] {
+                let dfdw = factor(n_law, dfdw);
+                for &(j, dwdy) in &row {
+                    let term = cx.g.mul(dfdw, dwdy);
+                    block.entry((i, j)).or_default().push(term);
+                }
+            }
         }
+        for (ij, terms) in block {
+            let e = cx.g.sum(&terms);
+            law_blocks.push((ij, e));
+        }
+    }
+    // A block value that is a leaf is read where it is, not through `m`.
+    let n_factors = shared.len() + own_values.len();
+    let mut block_values = Vec::new();
+    for (ij, e) in law_blocks {
+        let term = if is_leaf(&cx.g, e) {
+            e
+        } else {
+            block_values.push(e);
+            cx.g.input(ARG_M, n_factors + block_values.len() - 1)
+        };
+        entries.entry(ij).or_default().push(term);
     }
     // CSC order: by column, then row.
     let mut csc: Vec<((usize, usize), ExprId)> = Vec::with_capacity(entries.len());
@@ -286,10 +355,20 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         &mut cx.g,
         ARG_P,
         model.params.len(),
-        &[&u_all, &f, &jac_exprs, &y0, &out_exprs, &inertias],
+        &[
+            &u_all,
+            &f,
+            &shared,
+            &own_values,
+            &block_values,
+            &jac_exprs,
+            &y0,
+            &out_exprs,
+            &inertias,
+        ],
     );
-    let [u_all, f, jac_exprs, y0, out_exprs, inertias]: [Vec<ExprId>; 6] =
-        hoisted.roots.try_into().expect("six programs");
+    let [u_all, f, shared, own_values, block_values, jac_exprs, y0, out_exprs, inertias]: [Vec<ExprId>; 9] =
+        hoisted.roots.try_into().expect("nine programs");
 
     let graph_nodes = cx.g.len();
     let g = &cx.g;
@@ -305,7 +384,14 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         n_law_partials: forces.n_d,
         law_inputs: Program::compile(g, &u_all),
         rhs: Program::compile(g, &f),
-        jacobian: Program::compile(g, &jac_exprs),
+        jacobian: Staged {
+            stages: vec![
+                Program::compile(g, &shared),
+                Program::compile(g, &own_values),
+                Program::compile(g, &block_values),
+                Program::compile(g, &jac_exprs),
+            ],
+        },
         pattern,
         initial_state: Program::compile(g, &y0),
         free_bodies,
