@@ -57,6 +57,10 @@ pub struct Program {
     input_lens: Vec<usize>,
     /// For each instruction number, the index of the last step that reads it.
     pub(crate) last_use: Vec<usize>,
+    /// The group of each output, or empty: outputs of one group are kept
+    /// in one repeated component ([`crate::repeat`]), for the parts of a
+    /// program that share no node but belong together (a law's block).
+    pub(crate) groups: Vec<u32>,
 }
 
 impl Program {
@@ -141,9 +145,22 @@ impl Program {
             scratch_len: 0,
             input_lens,
             last_use: Vec::new(),
+            groups: Vec::new(),
         };
         program.allocate_slots();
         program
+    }
+
+    /// The program with output `i` in group `groups[i]` (see `groups`).
+    pub fn with_groups(mut self, groups: Vec<u32>) -> Program {
+        assert_eq!(groups.len(), self.n_outputs, "one group per output");
+        self.groups = groups;
+        self
+    }
+
+    /// The group of each output, or empty.
+    pub fn groups(&self) -> &[u32] {
+        &self.groups
     }
 
     /// Linear-scan reuse of scratch slots: a slot is free again after the
@@ -240,6 +257,7 @@ impl Program {
             scratch_len: self.scratch_len,
             input_lens: self.input_lens.clone(),
             last_use,
+            groups: self.groups.clone(),
         }
     }
 }

@@ -146,8 +146,25 @@ impl Layout {
                 }
             }
         }
+        // Outputs of one group in one component, cheap ones included.
+        let mut grouped = vec![false; ops.len()];
+        let mut first_of_group: HashMap<u32, usize> = HashMap::new();
+        for step in program.steps() {
+            if let Step::Store {
+                out,
+                value: Operand::Temp { instr, .. },
+            } = *step
+            {
+                if let Some(&group) = program.groups().get(out as usize) {
+                    let instr = instr as usize;
+                    grouped[instr] = true;
+                    let first = *first_of_group.entry(group).or_insert(instr);
+                    sets.union(first, instr);
+                }
+            }
+        }
         let ops = commuted(&ops);
-        let fine = components(program, &ops, &cheap, &mut sets);
+        let fine = components(program, &ops, &cheap, &grouped, &mut sets);
         let class_of = classify(&fine);
         let mut class_size = vec![0usize; class_of.iter().max().map_or(0, |&c| c + 1)];
         for &c in &class_of {
@@ -199,7 +216,7 @@ impl Layout {
             }
         }
 
-        let joined = components(program, &ops, &cheap, &mut sets);
+        let joined = components(program, &ops, &cheap, &grouped, &mut sets);
         let mut by_form: HashMap<Form, Vec<Instance>> = HashMap::new();
         let mut order = Vec::new();
         for (_, instance) in joined {
@@ -349,12 +366,13 @@ fn cheap_nodes(ops: &[Op]) -> Vec<bool> {
 }
 
 /// The components of `sets` that store outputs, each with its root and its
-/// canonical form, ordered by their first output. Stores of cheap values
-/// and of leaves belong to no component.
+/// canonical form, ordered by their first output. Stores of leaves, and of
+/// cheap values outside a group, belong to no component.
 fn components(
     program: &Program,
     ops: &[Op],
     cheap: &[bool],
+    grouped: &[bool],
     sets: &mut UnionFind,
 ) -> Vec<(usize, Instance)> {
     let mut stores: HashMap<usize, Vec<(u32, usize)>> = HashMap::new();
@@ -366,7 +384,7 @@ fn components(
         } = *step
         {
             let instr = instr as usize;
-            if !cheap[instr] {
+            if !cheap[instr] || grouped[instr] {
                 let root = sets.find(instr);
                 let list = stores.entry(root).or_default();
                 if list.is_empty() {
@@ -541,5 +559,41 @@ impl UnionFind {
         }
         self.parent[b] = a;
         self.size[a] += self.size[b];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::Graph;
+
+    /// Two laws' blocks: many cheap products of leaves, nothing shared.
+    fn two_blocks(g: &mut Graph) -> Vec<crate::expr::ExprId> {
+        let mut outputs = Vec::new();
+        for law in 0..2 {
+            for k in 0..40 {
+                let d = g.input(4, 100 * law + k);
+                let m = g.input(5, 100 * law + k);
+                let e = g.mul(d, m);
+                outputs.push(g.add(e, m));
+            }
+        }
+        outputs
+    }
+
+    #[test]
+    fn grouped_cheap_outputs_form_one_kernel_per_group() {
+        let mut g = Graph::new();
+        let outputs = two_blocks(&mut g);
+        let program = Program::compile(&g, &outputs);
+        assert!(Layout::of(&program, 2000).kernels().is_empty());
+        let groups = (0..80).map(|i| i / 40).collect();
+        let grouped = program.with_groups(groups);
+        let layout = Layout::of(&grouped, 2000);
+        assert_eq!(layout.kernels().len(), 1);
+        let kernel = &layout.kernels()[0];
+        assert_eq!((kernel.n_instances(), kernel.n_ops()), (2, 80));
+        assert_eq!(kernel.outputs(1)[0], 40);
+        assert_eq!(layout.straight_ops(&grouped), 0);
     }
 }

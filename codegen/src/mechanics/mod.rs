@@ -285,7 +285,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     }
     let factor = |law: usize, e: ExprId| factor_leaf[law].get(&e).copied().unwrap_or(e);
     // Stage 2: each law's block.
-    let mut law_blocks: Vec<((usize, usize), ExprId)> = Vec::new();
+    let mut law_blocks: Vec<((usize, usize), ExprId, (usize, usize))> = Vec::new();
     for (n_law, law) in forces.laws.iter().enumerate() {
         // dw_k/dy_j = sum_l d_kl du_l/dy_j
         let mut dw_dy: Vec<BTreeMap<usize, Vec<ExprId>>> = vec![BTreeMap::new(); law.n_outputs];
@@ -310,19 +310,29 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
                 }
             }
         }
-        for (ij, terms) in block {
+        // The block by runs of its columns, each run one group: a kernel
+        // per run keeps kernels under the emitters' size.
+        let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
+        columns.sort_unstable();
+        columns.dedup();
+        for ((i, j), terms) in block {
             let e = cx.g.sum(&terms);
-            law_blocks.push((ij, e));
+            let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
+            law_blocks.push(((i, j), e, (n_law, run)));
         }
     }
     // A block value that is a leaf is read where it is, not through `m`.
     let n_factors = shared.len() + own_values.len();
     let mut block_values = Vec::new();
-    for (ij, e) in law_blocks {
+    let mut block_groups = Vec::new();
+    let mut group_of: HashMap<(usize, usize), u32> = HashMap::new();
+    for (ij, e, run) in law_blocks {
         let term = if is_leaf(&cx.g, e) {
             e
         } else {
             block_values.push(e);
+            let next = group_of.len() as u32;
+            block_groups.push(*group_of.entry(run).or_insert(next));
             cx.g.input(ARG_M, n_factors + block_values.len() - 1)
         };
         entries.entry(ij).or_default().push(term);
@@ -388,7 +398,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
             stages: vec![
                 Program::compile(g, &shared),
                 Program::compile(g, &own_values),
-                Program::compile(g, &block_values),
+                Program::compile(g, &block_values).with_groups(block_groups),
                 Program::compile(g, &jac_exprs),
             ],
         },
@@ -403,6 +413,10 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         graph_nodes,
     })
 }
+
+/// Columns of a law's Jacobian block computed by one kernel call: a
+/// contact's block (about 26 columns, 2 200 operations) in four calls.
+const BLOCK_COLUMNS: usize = 8;
 
 /// Is the body's joint free (does it carry states)?
 pub(crate) fn is_free(j: &Joint) -> bool {
