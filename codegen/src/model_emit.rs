@@ -114,6 +114,9 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
         stage_calls.push(if k == last {
             quote! {
                 #module::#f(&[t], y, p, w, d, &self.jacobian_mid, values, &mut self.scratch);
+                for (&dst, &src) in Self::SUM_TO.iter().zip(Self::SUM_FROM) {
+                    values[dst as usize] += self.jacobian_mid[src as usize];
+                }
             }
         } else {
             quote! {
@@ -122,6 +125,8 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             }
         });
     }
+
+    let (sum_to, sum_from): (Vec<u32>, Vec<u32>) = m.jacobian.sums.iter().copied().unzip();
 
     // CSC pattern.
     let mut col_ptr = vec![0usize; n_states + 1];
@@ -288,6 +293,10 @@ pub fn emit_model(m: &CompiledModel, source: &str, vis: TokenStream) -> TokenStr
             pub const PARAM_RANGES_WRITTEN: &'static [&'static str] = #params_name::RANGES_WRITTEN;
             const COL_PTR: &'static [usize] = &[#(#col_ptr),*];
             const ROW_IDX: &'static [usize] = &[#(#row_idx),*];
+            /// The Jacobian's sums after its last stage: `values[SUM_TO[k]]
+            /// += jacobian_mid[SUM_FROM[k]]`.
+            const SUM_TO: &'static [u32] = &[#(#sum_to),*];
+            const SUM_FROM: &'static [u32] = &[#(#sum_from),*];
 
             pub fn new() -> Self {
                 Self::with_params(#params_name::default())

@@ -12,16 +12,21 @@ use crate::program::Program;
 
 /// A computation in stages. Stage k reads the program arguments and, as one
 /// more argument after them, the outputs of the stages before it,
-/// concatenated; the last stage writes the result.
+/// concatenated; the last stage writes the result, to which `sums` then
+/// adds earlier stages' values.
 #[derive(Clone, Debug)]
 pub struct Staged {
     pub stages: Vec<Program>,
+    /// `(output, value)`: after the last stage, `out[output] +=
+    /// mid[value]`, in this order (the terms of many-term sums, as a table
+    /// instead of code).
+    pub sums: Vec<(u32, u32)>,
 }
 
 impl Staged {
-    /// Operations per evaluation, over all stages.
+    /// Operations per evaluation, over all stages and the sums.
     pub fn n_ops(&self) -> usize {
-        self.stages.iter().map(Program::n_ops).sum()
+        self.stages.iter().map(Program::n_ops).sum::<usize>() + self.sums.len()
     }
 
     /// Outputs of the last stage.
@@ -52,8 +57,8 @@ impl Staged {
 
     /// Runs the stages in order with `run(stage, args, out)`, where `args`
     /// are `args` followed by the intermediate values so far and `out` is
-    /// the stage's part of `mid` (or `out`, for the last stage). `mid` must
-    /// hold [`Staged::mid_len`] values.
+    /// the stage's part of `mid` (or `out`, for the last stage), then adds
+    /// the `sums`. `mid` must hold [`Staged::mid_len`] values.
     pub fn run_stages(
         &self,
         args: &[&[f64]],
@@ -72,6 +77,9 @@ impl Staged {
             } else {
                 run(k, &all, &mut rest[..offsets[k + 1] - offsets[k]]);
             }
+        }
+        for &(dst, src) in &self.sums {
+            out[dst as usize] += mid[src as usize];
         }
     }
 }
@@ -154,6 +162,39 @@ pub fn split_shared(
         rebuilt_parts.push(rebuilt_roots);
     }
     (shared, rebuilt_parts)
+}
+
+/// `roots` rebuilt with every node that `map` holds replaced by its image
+/// (the nodes below a replaced one are not visited).
+pub fn substitute(g: &mut Graph, roots: &[ExprId], map: &HashMap<ExprId, ExprId>) -> Vec<ExprId> {
+    let mut done: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut result = Vec::with_capacity(roots.len());
+    for &root in roots {
+        let mut stack = vec![(root, false)];
+        while let Some((e, children_done)) = stack.pop() {
+            if done.contains_key(&e) {
+                continue;
+            }
+            if let Some(&image) = map.get(&e) {
+                done.insert(e, image);
+                continue;
+            }
+            if g.node(e).children().next().is_none() {
+                done.insert(e, e);
+                continue;
+            }
+            if !children_done {
+                stack.push((e, true));
+                stack.extend(g.node(e).children().map(|c| (c, false)));
+                continue;
+            }
+            let node = g.node(e).map_children(|c| done[&c]);
+            let new = g.rebuild(node);
+            done.insert(e, new);
+        }
+        result.push(done[&root]);
+    }
+    result
 }
 
 #[cfg(test)]

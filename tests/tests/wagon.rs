@@ -207,9 +207,10 @@ fn pushed_response(opts: ParkOptions) -> (Vec<f64>, usize) {
 /// steps follow the error estimate, the response agrees with the reference
 /// to under 50 um, 1 % of the push (measured 21.8 um). Unsettled, Newton
 /// failures shorten the steps and decide where the contacts stick, so the
-/// response moves with the Jacobian's last bits: 8 um off, and 53 um with
-/// the same Jacobian summed in another order (equal to 1.4e-10); it is held
-/// to 2 % of the push. Both against the millimetres of hunting.
+/// response moves with the Jacobian's last bits: measured 8 um, 53 um and
+/// 3.3 um off with the same Jacobian summed in three orders (equal to
+/// 1.4e-10 relative); it is held to 2 % of the push. Both against the
+/// millimetres of hunting.
 #[test]
 fn wagon_tolerances_reproduce_a_tight_reference() {
     let wagon = Wagon::solver_options();

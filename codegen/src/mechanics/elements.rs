@@ -32,6 +32,10 @@ pub(crate) struct Forces {
     pub contact_points: Vec<Vec<PointSlip>>,
     /// Per element: where a runtime law's outputs start in `w`, for its fields.
     pub law_outputs: Vec<Option<usize>>,
+    /// Every term of the net forces and moments: `(element, body, force,
+    /// moment)`, so that the Jacobian can differentiate each element's
+    /// share alone.
+    pub contributions: Vec<(usize, usize, V3, V3)>,
 }
 
 /// What a contact point's slip speed is computed from.
@@ -79,6 +83,7 @@ impl Forces {
             element_wrench: Vec::new(),
             contact_points: Vec::new(),
             law_outputs: Vec::new(),
+            contributions: Vec::new(),
         };
         let model = cx.model;
         for el in &model.elements {
@@ -107,10 +112,15 @@ impl Forces {
         let m = vec3::cross(&mut cx.g, r, f);
         self.force[body] = vec3::add(&mut cx.g, self.force[body], f);
         self.moment[body] = vec3::add(&mut cx.g, self.moment[body], m);
+        let element = self.element_wrench.len();
+        self.contributions.push((element, body, f, m));
     }
 
     fn apply_moment(&mut self, cx: &mut Ctx, body: usize, m: V3) {
         self.moment[body] = vec3::add(&mut cx.g, self.moment[body], m);
+        let element = self.element_wrench.len();
+        let zero = vec3::zero(&mut cx.g);
+        self.contributions.push((element, body, zero, m));
     }
 
     /// A wrench (force at `p`, moment) on `b`, the opposite on `a`; returns

@@ -51,6 +51,9 @@ pub const ARG_W: usize = 3;
 pub const ARG_D: usize = 4;
 /// The values of a staged program's earlier stages ([`Staged`]).
 pub const ARG_M: usize = 5;
+/// The net force and moment components as variables while the Jacobian is
+/// derived; no program reads them.
+const ARG_NET: usize = 6;
 pub const ARG_NAMES: [&str; 6] = ["t", "y", "p", "w", "d", "m"];
 
 pub use model_core::laws::{LawCall, LawKind};
@@ -72,7 +75,8 @@ pub struct CompiledModel {
     pub rhs: Program,
     /// Jacobian values in the CSC order of `pattern`, in four stages: the
     /// values several laws' blocks read, what each law's factors compute
-    /// alone, the laws' blocks, the sums.
+    /// alone, the laws' blocks, the terms outside the laws; then the
+    /// blocks added to their entries.
     pub jacobian: Staged,
     /// `(row, col)` of every structurally nonzero Jacobian entry, sorted by
     /// column then row (CSC order).
@@ -227,15 +231,63 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         f[*state] = *w;
     }
 
-    // Jacobian by the chain rule through the laws, in three stages (see
-    // `Staged`): the factors every law's block reads (du/dy, df/dw), then
-    // each law's block df/dw d du/dy from those factors alone, so that equal
-    // laws have equal blocks and run as one kernel, then the sums.
+    // Jacobian by the chain rule, in stages (see `Staged`): the values
+    // several parts read, what each part's factors compute alone, each
+    // part's block from those factors, so that equal parts have equal
+    // blocks and run as one kernel, then the sums. A part is a law (its
+    // block df/dw d du/dy) or an element's share of its bodies' net
+    // forces and moments (its block df/dq dq_e/dy, q the net wrench).
     let y_leaves: Vec<ExprId> = (0..n).map(|i| cx.y(i)).collect();
     let w_leaves: Vec<ExprId> = (0..forces.n_w).map(|k| cx.g.input(ARG_W, k)).collect();
+    // The net wrench components as variables: df/dy at fixed net wrench,
+    // and df/dq.
+    let mut q_of: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut to_q: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut from_q: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut q_leaves = Vec::new();
+    for (bi, (force, moment)) in forces.force.iter().zip(&forces.moment).enumerate() {
+        for (k, &net) in force.iter().chain(moment).enumerate() {
+            if cx.g.node(net).children().next().is_none() || to_q.contains_key(&net) {
+                continue;
+            }
+            let q = cx.g.input(ARG_NET, q_leaves.len());
+            q_of.insert((bi, k), q_leaves.len());
+            q_leaves.push(q);
+            to_q.insert(net, q);
+            from_q.insert(q, net);
+        }
+    }
+    let f_q = crate::stage::substitute(&mut cx.g, &f, &to_q);
     let mut entries: BTreeMap<(usize, usize), Vec<ExprId>> = BTreeMap::new();
-    for (i, j, e) in crate::diff::jacobian(&mut cx.g, &f, &y_leaves) {
+    for (i, j, e) in crate::diff::jacobian(&mut cx.g, &f_q, &y_leaves) {
+        let e = crate::stage::substitute(&mut cx.g, &[e], &from_q)[0];
         entries.entry((i, j)).or_default().push(e);
+    }
+    let mut dfdq_by_q: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); q_leaves.len()];
+    for (i, q, e) in crate::diff::jacobian(&mut cx.g, &f_q, &q_leaves) {
+        let e = crate::stage::substitute(&mut cx.g, &[e], &from_q)[0];
+        dfdq_by_q[q].push((i, e));
+    }
+    // Each element's share of each net component, and its derivative.
+    let mut share: BTreeMap<usize, BTreeMap<usize, Vec<ExprId>>> = BTreeMap::new();
+    for &(el, body, force, moment) in &forces.contributions {
+        for (k, &c) in force.iter().chain(&moment).enumerate() {
+            if let Some(&q) = q_of.get(&(body, k)) {
+                if !cx.g.is_zero(c) {
+                    share.entry(el).or_default().entry(q).or_default().push(c);
+                }
+            }
+        }
+    }
+    let mut element_dq: Vec<Vec<(usize, Vec<(usize, ExprId)>)>> = Vec::new();
+    for shares in share.values() {
+        let qs: Vec<usize> = shares.keys().copied().collect();
+        let sums: Vec<ExprId> = shares.values().map(|terms| cx.g.sum(terms)).collect();
+        let mut by_q: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); qs.len()];
+        for (r, j, e) in crate::diff::jacobian(&mut cx.g, &sums, &y_leaves) {
+            by_q[r].push((j, e));
+        }
+        element_dq.push(qs.into_iter().zip(by_q).collect());
     }
     // Parameter inputs of the laws do not depend on y: they drop out here.
     let u_all = forces.u.clone();
@@ -247,28 +299,41 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     for (i, k, e) in crate::diff::jacobian(&mut cx.g, &f, &w_leaves) {
         dfdw_by_output[k].push((i, e));
     }
-    // The factors of each law's block: its du/dy and df/dw, split at the
-    // values several laws read (their bodies' kinematics, stage 0) from
-    // what each law computes alone (stage 1).
+    // The factors of each part's block, split at the values several parts
+    // read (their bodies' kinematics, stage 0) from what each part
+    // computes alone (stage 1).
     let is_leaf = |g: &Graph, e: ExprId| g.node(e).children().next().is_none();
-    let mut law_factors: Vec<Vec<ExprId>> = Vec::with_capacity(forces.laws.len());
+    let mut part_factors: Vec<Vec<ExprId>> = Vec::new();
+    let unique = |mut mine: Vec<ExprId>, g: &Graph| {
+        mine.retain(|&e| !is_leaf(g, e));
+        let mut seen = std::collections::HashSet::new();
+        mine.retain(|e| seen.insert(*e));
+        mine
+    };
     for law in &forces.laws {
         let du = (0..law.n_kinematic).flat_map(|l| &du_by_input[law.u_offset + l]);
         let dfdw = (0..law.n_outputs).flat_map(|k| &dfdw_by_output[law.w_offset + k]);
-        let mut mine: Vec<ExprId> = du.chain(dfdw).map(|&(_, e)| e).collect();
-        mine.retain(|&e| !is_leaf(&cx.g, e));
-        let mut seen = std::collections::HashSet::new();
-        mine.retain(|e| seen.insert(*e));
-        law_factors.push(mine);
+        let mine: Vec<ExprId> = du.chain(dfdw).map(|&(_, e)| e).collect();
+        part_factors.push(unique(mine, &cx.g));
+    }
+    for dq in &element_dq {
+        let mut mine = Vec::new();
+        for (q, dcs) in dq {
+            mine.extend(dcs.iter().map(|&(_, e)| e));
+            mine.extend(dfdq_by_q[*q].iter().map(|&(_, e)| e));
+        }
+        part_factors.push(unique(mine, &cx.g));
     }
     let varies = crate::hoist::varies(&cx.g, ARG_P, model.params.len());
     let invariant = |e: ExprId| !varies[e.index()];
     let (shared, own) =
-        crate::stage::split_shared(&mut cx.g, &law_factors, &invariant, ARG_M, 0);
+        crate::stage::split_shared(&mut cx.g, &part_factors, &invariant, ARG_M, 0);
     let mut own_values: Vec<ExprId> = Vec::new();
     let mut own_leaf: HashMap<ExprId, ExprId> = HashMap::new();
-    let mut factor_leaf: Vec<HashMap<ExprId, ExprId>> = Vec::with_capacity(forces.laws.len());
-    for (originals, rebuilt) in law_factors.iter().zip(own) {
+    let mut factor_leaf: Vec<HashMap<ExprId, ExprId>> = Vec::with_capacity(part_factors.len());
+    // A part's own factors are one group: its pieces need not share a node.
+    let mut own_groups: Vec<u32> = Vec::new();
+    for (part, (originals, rebuilt)) in part_factors.iter().zip(own).enumerate() {
         let mut map = HashMap::new();
         for (&e, r) in originals.iter().zip(rebuilt) {
             let leaf = if is_leaf(&cx.g, r) {
@@ -276,6 +341,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
             } else {
                 *own_leaf.entry(r).or_insert_with(|| {
                     own_values.push(r);
+                    own_groups.push(part as u32);
                     cx.g.input(ARG_M, shared.len() + own_values.len() - 1)
                 })
             };
@@ -283,9 +349,20 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         }
         factor_leaf.push(map);
     }
-    let factor = |law: usize, e: ExprId| factor_leaf[law].get(&e).copied().unwrap_or(e);
-    // Stage 2: each law's block.
+    let factor = |part: usize, e: ExprId| factor_leaf[part].get(&e).copied().unwrap_or(e);
+    // Stage 2: each part's block, by runs of its columns, each run one
+    // group: a kernel per run keeps kernels under the emitters' size.
     let mut law_blocks: Vec<((usize, usize), ExprId, (usize, usize))> = Vec::new();
+    let mut push_block = |block: BTreeMap<(usize, usize), Vec<ExprId>>, part: usize, g: &mut Graph| {
+        let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
+        columns.sort_unstable();
+        columns.dedup();
+        for ((i, j), terms) in block {
+            let e = g.sum(&terms);
+            let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
+            law_blocks.push(((i, j), e, (part, run)));
+        }
+    };
     for (n_law, law) in forces.laws.iter().enumerate() {
         // dw_k/dy_j = sum_l d_kl du_l/dy_j
         let mut dw_dy: Vec<BTreeMap<usize, Vec<ExprId>>> = vec![BTreeMap::new(); law.n_outputs];
@@ -310,32 +387,36 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
                 }
             }
         }
-        // The block by runs of its columns, each run one group: a kernel
-        // per run keeps kernels under the emitters' size.
-        let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
-        columns.sort_unstable();
-        columns.dedup();
-        for ((i, j), terms) in block {
-            let e = cx.g.sum(&terms);
-            let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
-            law_blocks.push(((i, j), e, (n_law, run)));
-        }
+        push_block(block, n_law, &mut cx.g);
     }
-    // A block value that is a leaf is read where it is, not through `m`.
+    for (n_element, dq) in element_dq.iter().enumerate() {
+        let part = forces.laws.len() + n_element;
+        let mut block: BTreeMap<(usize, usize), Vec<ExprId>> = BTreeMap::new();
+        for (q, dcs) in dq {
+            for &(i, dfdq) in &dfdq_by_q[*q] {
+                let dfdq = factor(part, dfdq);
+                for &(j, dc) in dcs {
+                    let term = cx.g.mul(dfdq, factor(part, dc));
+                    block.entry((i, j)).or_default().push(term);
+                }
+            }
+        }
+        push_block(block, part, &mut cx.g);
+    }
+    // The blocks' values are added to their entries after the last stage,
+    // in law order, from a table (`Staged::sums`): data, not code.
     let n_factors = shared.len() + own_values.len();
     let mut block_values = Vec::new();
     let mut block_groups = Vec::new();
     let mut group_of: HashMap<(usize, usize), u32> = HashMap::new();
+    let mut block_terms: HashMap<(usize, usize), Vec<u32>> = HashMap::new();
     for (ij, e, run) in law_blocks {
-        let term = if is_leaf(&cx.g, e) {
-            e
-        } else {
-            block_values.push(e);
-            let next = group_of.len() as u32;
-            block_groups.push(*group_of.entry(run).or_insert(next));
-            cx.g.input(ARG_M, n_factors + block_values.len() - 1)
-        };
-        entries.entry(ij).or_default().push(term);
+        block_values.push(e);
+        let next = group_of.len() as u32;
+        block_groups.push(*group_of.entry(run).or_insert(next));
+        let src = (n_factors + block_values.len() - 1) as u32;
+        block_terms.entry(ij).or_default().push(src);
+        entries.entry(ij).or_default();
     }
     // CSC order: by column, then row.
     let mut csc: Vec<((usize, usize), ExprId)> = Vec::with_capacity(entries.len());
@@ -346,6 +427,12 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     csc.sort_by_key(|((i, j), _)| (*j, *i));
     let pattern: Vec<(usize, usize)> = csc.iter().map(|(ij, _)| *ij).collect();
     let jac_exprs: Vec<ExprId> = csc.iter().map(|(_, e)| *e).collect();
+    let mut sums = Vec::new();
+    for (dst, ij) in pattern.iter().enumerate() {
+        for &src in block_terms.get(ij).into_iter().flatten() {
+            sums.push((dst as u32, src));
+        }
+    }
 
     let y0 = kinematics::initial_state(&mut cx, &layout);
     let mut free_bodies = Vec::new();
@@ -397,10 +484,11 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         jacobian: Staged {
             stages: vec![
                 Program::compile(g, &shared),
-                Program::compile(g, &own_values),
+                Program::compile(g, &own_values).with_groups(own_groups),
                 Program::compile(g, &block_values).with_groups(block_groups),
                 Program::compile(g, &jac_exprs),
             ],
+            sums,
         },
         pattern,
         initial_state: Program::compile(g, &y0),
