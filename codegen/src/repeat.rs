@@ -217,27 +217,37 @@ impl Layout {
         }
 
         let joined = components(program, &ops, &cheap, &grouped, &mut sets);
-        let mut by_form: HashMap<Form, Vec<Instance>> = HashMap::new();
-        let mut order = Vec::new();
+        // Classes in order of their first member; each form kept once.
+        let mut class_of_form: HashMap<Form, usize> = HashMap::new();
+        let mut classes: Vec<(Form, Vec<(Vec<Leaf>, Vec<u32>)>)> = Vec::new();
         for (_, instance) in joined {
-            let instances = by_form.entry(instance.form.clone()).or_default();
-            if instances.is_empty() {
-                order.push(instance.form.clone());
-            }
-            instances.push(instance);
+            let Instance {
+                form,
+                leaves,
+                outputs,
+            } = instance;
+            let class = match class_of_form.get(&form) {
+                Some(&c) => c,
+                None => {
+                    class_of_form.insert(form.clone(), classes.len());
+                    classes.push((form, Vec::new()));
+                    classes.len() - 1
+                }
+            };
+            classes[class].1.push((leaves, outputs));
         }
         let mut kernels = Vec::new();
-        for form in order {
-            let instances = by_form.remove(&form).expect("every form is listed once");
+        for (form, instances) in classes {
             let n = form.ops.len();
             if instances.len() < 2 || n < MIN_KERNEL_OPS || n > max_kernel_ops {
                 continue;
             }
+            let (leaves, outputs) = instances.into_iter().unzip();
             kernels.push(Kernel {
                 ops: form.ops,
                 stored: form.stored,
-                leaves: instances.iter().map(|k| k.leaves.clone()).collect(),
-                outputs: instances.into_iter().map(|k| k.outputs).collect(),
+                leaves,
+                outputs,
             });
         }
         // Kernels are ordered by their first output (components are listed in
@@ -295,41 +305,44 @@ fn instructions(program: &Program) -> Vec<Op> {
 /// parameters were created in a different order). Sums and products of
 /// f64 are commutative, so the values do not change.
 fn commuted(ops: &[Op]) -> Vec<Op> {
-    use std::hash::{DefaultHasher, Hash, Hasher};
     let mut shape_hash: Vec<u64> = Vec::with_capacity(ops.len());
     let mut result = Vec::with_capacity(ops.len());
+    let leaf = |o: Operand, shape_hash: &[u64]| -> u64 {
+        match o {
+            Operand::Temp { instr, .. } => shape_hash[instr as usize],
+            Operand::Const(_) => mix(1, 0),
+            Operand::Input { arg, .. } => mix(2, arg as u64),
+        }
+    };
     for op in ops {
-        let leaf = |o: Operand, shape_hash: &[u64]| -> u64 {
-            let mut h = DefaultHasher::new();
-            match o {
-                Operand::Temp { instr, .. } => return shape_hash[instr as usize],
-                Operand::Const(_) => 0u16.hash(&mut h),
-                Operand::Input { arg, .. } => (1u16, arg).hash(&mut h),
-            }
-            h.finish()
-        };
         let mut op = *op;
         if let Op::Binary(Binary::Add | Binary::Mul, x, y) = &mut op {
             if leaf(*y, &shape_hash) < leaf(*x, &shape_hash) {
                 std::mem::swap(x, y);
             }
         }
-        let mut h = DefaultHasher::new();
-        match op {
-            Op::Unary(u, a) => (0u8, u, leaf(a, &shape_hash)).hash(&mut h),
-            Op::Binary(b, x, y) => {
-                (1u8, b, leaf(x, &shape_hash), leaf(y, &shape_hash)).hash(&mut h)
-            }
-            Op::Powi(a, n) => (2u8, n, leaf(a, &shape_hash)).hash(&mut h),
-            Op::Select(c, a, b) => {
-                let operands = [c, a, b].map(|o| leaf(o, &shape_hash));
-                (3u8, operands).hash(&mut h)
-            }
-        }
-        shape_hash.push(h.finish());
+        let h = match op {
+            Op::Unary(u, a) => mix(mix(3, u as u64), leaf(a, &shape_hash)),
+            Op::Binary(b, x, y) => mix(
+                mix(mix(4, b as u64), leaf(x, &shape_hash)),
+                leaf(y, &shape_hash),
+            ),
+            Op::Powi(a, n) => mix(mix(5, n as u64), leaf(a, &shape_hash)),
+            Op::Select(c, a, b) => [c, a, b]
+                .iter()
+                .fold(6, |h, &o| mix(h, leaf(o, &shape_hash))),
+        };
+        shape_hash.push(h);
         result.push(op);
     }
     result
+}
+
+/// One step of a structural hash: cheap, which matters over hundreds of
+/// thousands of operations, and good enough for ordering operands (the
+/// shapes are not chosen to collide).
+fn mix(h: u64, v: u64) -> u64 {
+    (h.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95)
 }
 
 /// Instructions an operation reads.
@@ -403,17 +416,24 @@ fn components(
         })
         .collect();
     listed.sort_by_key(|(_, list)| list[0].0);
+    let mut local = vec![UNSET; ops.len()];
     listed
         .into_iter()
-        .map(|(root, list)| (root, canonical(ops, &list)))
+        .map(|(root, list)| (root, canonical(ops, &list, &mut local)))
         .collect()
 }
 
 /// A component in canonical form: its operations in depth-first post-order
 /// from its stores (in output order), numbered locally, leaves numbered by
 /// first use.
-fn canonical(ops: &[Op], stores: &[(u32, usize)]) -> Instance {
-    let mut local: HashMap<usize, u32> = HashMap::new();
+/// `local`'s mark of an instruction not (yet) in the component.
+const UNSET: u32 = u32::MAX;
+
+/// `local` maps an instruction to its number in the component, [`UNSET`]
+/// outside it (a table over all instructions, reset before returning:
+/// components are many and a hash map per component was most of the time).
+fn canonical(ops: &[Op], stores: &[(u32, usize)], local: &mut [u32]) -> Instance {
+    let mut members: Vec<usize> = Vec::new();
     let mut leaf_number: HashMap<(u16, u32, u64), u32> = HashMap::new();
     let mut form = Form {
         ops: Vec::new(),
@@ -425,7 +445,7 @@ fn canonical(ops: &[Op], stores: &[(u32, usize)]) -> Instance {
     for &(_, root) in stores {
         stack.push((root, false));
         while let Some((i, children_done)) = stack.pop() {
-            if local.contains_key(&i) {
+            if local[i] != UNSET {
                 continue;
             }
             if !children_done {
@@ -435,7 +455,7 @@ fn canonical(ops: &[Op], stores: &[(u32, usize)]) -> Instance {
                 continue;
             }
             let mut operand = |o: Operand| match o {
-                Operand::Temp { instr, .. } => Local::Value(local[&(instr as usize)]),
+                Operand::Temp { instr, .. } => Local::Value(local[instr as usize]),
                 Operand::Input { arg, index } => {
                     let next = leaf_number.len() as u32;
                     let k = *leaf_number.entry((arg, index, 0)).or_insert(next);
@@ -470,10 +490,14 @@ fn canonical(ops: &[Op], stores: &[(u32, usize)]) -> Instance {
                     Shape::Select(c, a, operand(b))
                 }
             };
-            local.insert(i, form.ops.len() as u32);
+            local[i] = form.ops.len() as u32;
+            members.push(i);
             form.ops.push(shape);
         }
-        form.stored.push(local[&root]);
+        form.stored.push(local[root]);
+    }
+    for i in members {
+        local[i] = UNSET;
     }
     Instance {
         form,

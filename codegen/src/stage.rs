@@ -123,44 +123,28 @@ pub fn split_shared(
             stack.extend(g.node(e).children());
         }
     }
+    // The shared nodes the parts' own nodes read, in the order first met.
     let mut shared: Vec<ExprId> = Vec::new();
     let mut leaf_of: HashMap<ExprId, ExprId> = HashMap::new();
-    let mut rebuilt_parts = Vec::with_capacity(parts.len());
+    let mut seen: std::collections::HashSet<ExprId> = std::collections::HashSet::new();
     for roots in parts {
-        // Post-order over the part's own nodes; shared ones become leaves.
-        let mut done: HashMap<ExprId, ExprId> = HashMap::new();
-        let mut rebuilt_roots = Vec::with_capacity(roots.len());
-        for &root in roots {
-            let mut stack = vec![(root, false)];
-            while let Some((e, children_done)) = stack.pop() {
-                if done.contains_key(&e) {
-                    continue;
-                }
-                if is_leaf(g, e) {
-                    done.insert(e, e);
-                    continue;
-                }
-                if owner[&e] == Owner::Shared {
-                    let leaf = *leaf_of.entry(e).or_insert_with(|| {
-                        shared.push(e);
-                        g.input(arg, offset + shared.len() - 1)
-                    });
-                    done.insert(e, leaf);
-                    continue;
-                }
-                if !children_done {
-                    stack.push((e, true));
-                    stack.extend(g.node(e).children().map(|c| (c, false)));
-                    continue;
-                }
-                let node = g.node(e).map_children(|c| done[&c]);
-                let new = g.rebuild(node);
-                done.insert(e, new);
+        let mut stack: Vec<ExprId> = roots.iter().rev().copied().collect();
+        while let Some(e) = stack.pop() {
+            if is_leaf(g, e) || !seen.insert(e) {
+                continue;
             }
-            rebuilt_roots.push(done[&root]);
+            if owner[&e] == Owner::Shared {
+                leaf_of.insert(e, g.input(arg, offset + shared.len()));
+                shared.push(e);
+            } else {
+                stack.extend(g.node(e).children());
+            }
         }
-        rebuilt_parts.push(rebuilt_roots);
     }
+    let rebuilt_parts = parts
+        .iter()
+        .map(|roots| substitute(g, roots, &leaf_of))
+        .collect();
     (shared, rebuilt_parts)
 }
 

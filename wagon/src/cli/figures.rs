@@ -427,6 +427,13 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         run_cases(args)?
     };
+    // Read again: the runs take minutes to an hour, and the documents may
+    // have been edited meanwhile.
+    for (doc, text) in docs.iter_mut() {
+        let path = args.docs.join(doc);
+        *text = fs::read_to_string(&path)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+    }
     let commit = commit(&args.docs);
     let mut stale = Vec::new();
     for b in &blocks {
