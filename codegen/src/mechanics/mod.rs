@@ -352,7 +352,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     let factor = |part: usize, e: ExprId| factor_leaf[part].get(&e).copied().unwrap_or(e);
     // Stage 2: each part's block, by runs of its columns, each run one
     // group: a kernel per run keeps kernels under the emitters' size.
-    let mut law_blocks: Vec<((usize, usize), ExprId, (usize, usize))> = Vec::new();
+    let mut part_blocks: Vec<((usize, usize), ExprId, (usize, usize))> = Vec::new();
     let mut push_block = |block: BTreeMap<(usize, usize), Vec<ExprId>>, part: usize, g: &mut Graph| {
         let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
         columns.sort_unstable();
@@ -360,7 +360,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         for ((i, j), terms) in block {
             let e = g.sum(&terms);
             let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
-            law_blocks.push(((i, j), e, (part, run)));
+            part_blocks.push(((i, j), e, (part, run)));
         }
     };
     for (n_law, law) in forces.laws.iter().enumerate() {
@@ -410,7 +410,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     let mut block_groups = Vec::new();
     let mut group_of: HashMap<(usize, usize), u32> = HashMap::new();
     let mut block_terms: HashMap<(usize, usize), Vec<u32>> = HashMap::new();
-    for (ij, e, run) in law_blocks {
+    for (ij, e, run) in part_blocks {
         block_values.push(e);
         let next = group_of.len() as u32;
         block_groups.push(*group_of.entry(run).or_insert(next));
