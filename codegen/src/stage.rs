@@ -52,7 +52,11 @@ impl Staged {
 
     /// Scratch any one stage needs.
     pub fn scratch_len(&self) -> usize {
-        self.stages.iter().map(Program::scratch_len).max().unwrap_or(0)
+        self.stages
+            .iter()
+            .map(Program::scratch_len)
+            .max()
+            .unwrap_or(0)
     }
 
     /// Runs the stages in order with `run(stage, args, out)`, where `args`

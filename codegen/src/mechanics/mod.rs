@@ -326,8 +326,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     }
     let varies = crate::hoist::varies(&cx.g, ARG_P, model.params.len());
     let invariant = |e: ExprId| !varies[e.index()];
-    let (shared, own) =
-        crate::stage::split_shared(&mut cx.g, &part_factors, &invariant, ARG_M, 0);
+    let (shared, own) = crate::stage::split_shared(&mut cx.g, &part_factors, &invariant, ARG_M, 0);
     let mut own_values: Vec<ExprId> = Vec::new();
     let mut own_leaf: HashMap<ExprId, ExprId> = HashMap::new();
     let mut factor_leaf: Vec<HashMap<ExprId, ExprId>> = Vec::with_capacity(part_factors.len());
@@ -353,16 +352,17 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     // Stage 2: each part's block, by runs of its columns, each run one
     // group: a kernel per run keeps kernels under the emitters' size.
     let mut part_blocks: Vec<((usize, usize), ExprId, (usize, usize))> = Vec::new();
-    let mut push_block = |block: BTreeMap<(usize, usize), Vec<ExprId>>, part: usize, g: &mut Graph| {
-        let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
-        columns.sort_unstable();
-        columns.dedup();
-        for ((i, j), terms) in block {
-            let e = g.sum(&terms);
-            let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
-            part_blocks.push(((i, j), e, (part, run)));
-        }
-    };
+    let mut push_block =
+        |block: BTreeMap<(usize, usize), Vec<ExprId>>, part: usize, g: &mut Graph| {
+            let mut columns: Vec<usize> = block.keys().map(|&(_, j)| j).collect();
+            columns.sort_unstable();
+            columns.dedup();
+            for ((i, j), terms) in block {
+                let e = g.sum(&terms);
+                let run = columns.binary_search(&j).expect("a block column") / BLOCK_COLUMNS;
+                part_blocks.push(((i, j), e, (part, run)));
+            }
+        };
     for (n_law, law) in forces.laws.iter().enumerate() {
         // dw_k/dy_j = sum_l d_kl du_l/dy_j
         let mut dw_dy: Vec<BTreeMap<usize, Vec<ExprId>>> = vec![BTreeMap::new(); law.n_outputs];
@@ -464,8 +464,10 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
             &inertias,
         ],
     );
-    let [u_all, f, shared, own_values, block_values, jac_exprs, y0, out_exprs, inertias]: [Vec<ExprId>; 9] =
-        hoisted.roots.try_into().expect("nine programs");
+    let [u_all, f, shared, own_values, block_values, jac_exprs, y0, out_exprs, inertias]: [Vec<
+        ExprId,
+    >;
+        9] = hoisted.roots.try_into().expect("nine programs");
 
     let graph_nodes = cx.g.len();
     let g = &cx.g;
