@@ -209,6 +209,11 @@ impl Graph {
         self.as_const(e) == Some(0.0)
     }
 
+    /// Whether `e` is a constant or an input (has no operands).
+    pub fn is_leaf(&self, e: ExprId) -> bool {
+        self.node(e).children().next().is_none()
+    }
+
     /// Adds `node` unless an identical node exists (hash-consing).
     fn intern(&mut self, node: Node) -> ExprId {
         let k = key(&node);

@@ -109,7 +109,7 @@ pub fn split_shared(
     arg: usize,
     offset: usize,
 ) -> (Vec<ExprId>, Vec<Vec<ExprId>>) {
-    let is_leaf = |g: &Graph, e: ExprId| g.node(e).children().next().is_none() || invariant(e);
+    let is_leaf = |g: &Graph, e: ExprId| g.is_leaf(e) || invariant(e);
     let mut owner: HashMap<ExprId, Owner> = HashMap::new();
     for (p, roots) in parts.iter().enumerate() {
         let me = Owner::Part(p as u32);
@@ -167,7 +167,7 @@ pub fn substitute(g: &mut Graph, roots: &[ExprId], map: &HashMap<ExprId, ExprId>
                 done.insert(e, image);
                 continue;
             }
-            if g.node(e).children().next().is_none() {
+            if g.is_leaf(e) {
                 done.insert(e, e);
                 continue;
             }

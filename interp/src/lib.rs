@@ -26,15 +26,18 @@ enum Kernel {
     Outputs,
 }
 
-/// The kernel number of the Jacobian's first stage.
-const JACOBIAN: usize = 3;
+/// The kernel number of the Jacobian's first stage, after the [`Kernel`]s.
+const JACOBIAN: usize = Kernel::Outputs as usize + 1;
 
 /// Kernel number `k`: a [`Kernel`], or a stage of the Jacobian.
 fn program(model: &CompiledModel, k: usize) -> &Program {
+    const LAW_INPUTS: usize = Kernel::LawInputs as usize;
+    const RHS: usize = Kernel::Rhs as usize;
+    const OUTPUTS: usize = Kernel::Outputs as usize;
     match k {
-        0 => &model.law_inputs,
-        1 => &model.rhs,
-        2 => &model.outputs,
+        LAW_INPUTS => &model.law_inputs,
+        RHS => &model.rhs,
+        OUTPUTS => &model.outputs,
         _ => &model.jacobian.stages[k - JACOBIAN],
     }
 }

@@ -74,9 +74,10 @@ pub struct CompiledModel {
     pub law_inputs: Program,
     pub rhs: Program,
     /// Jacobian values in the CSC order of `pattern`, in four stages: the
-    /// values several laws' blocks read, what each law's factors compute
-    /// alone, the laws' blocks, the terms outside the laws; then the
-    /// blocks added to their entries.
+    /// values several parts' blocks read, what each part's factors compute
+    /// alone, the parts' blocks, the terms outside the parts; then the
+    /// blocks added to their entries (a part: a law, or an element's share
+    /// of its bodies' net wrench).
     pub jacobian: Staged,
     /// `(row, col)` of every structurally nonzero Jacobian entry, sorted by
     /// column then row (CSC order).
@@ -247,7 +248,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     let mut q_leaves = Vec::new();
     for (bi, (force, moment)) in forces.force.iter().zip(&forces.moment).enumerate() {
         for (k, &net) in force.iter().chain(moment).enumerate() {
-            if cx.g.node(net).children().next().is_none() || to_q.contains_key(&net) {
+            if cx.g.is_leaf(net) || to_q.contains_key(&net) {
                 continue;
             }
             let q = cx.g.input(ARG_NET, q_leaves.len());
@@ -258,14 +259,23 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         }
     }
     let f_q = crate::stage::substitute(&mut cx.g, &f, &to_q);
+    // Both back in terms of the net wrench, each in one pass.
+    let at_net = |g: &mut Graph, list: Vec<(usize, usize, ExprId)>| {
+        let exprs: Vec<ExprId> = list.iter().map(|&(_, _, e)| e).collect();
+        let back = crate::stage::substitute(g, &exprs, &from_q);
+        list.into_iter()
+            .zip(back)
+            .map(|((i, j, _), e)| (i, j, e))
+            .collect::<Vec<_>>()
+    };
     let mut entries: BTreeMap<(usize, usize), Vec<ExprId>> = BTreeMap::new();
-    for (i, j, e) in crate::diff::jacobian(&mut cx.g, &f_q, &y_leaves) {
-        let e = crate::stage::substitute(&mut cx.g, &[e], &from_q)[0];
+    let dfdy = crate::diff::jacobian(&mut cx.g, &f_q, &y_leaves);
+    for (i, j, e) in at_net(&mut cx.g, dfdy) {
         entries.entry((i, j)).or_default().push(e);
     }
     let mut dfdq_by_q: Vec<Vec<(usize, ExprId)>> = vec![Vec::new(); q_leaves.len()];
-    for (i, q, e) in crate::diff::jacobian(&mut cx.g, &f_q, &q_leaves) {
-        let e = crate::stage::substitute(&mut cx.g, &[e], &from_q)[0];
+    let dfdq = crate::diff::jacobian(&mut cx.g, &f_q, &q_leaves);
+    for (i, q, e) in at_net(&mut cx.g, dfdq) {
         dfdq_by_q[q].push((i, e));
     }
     // Each element's share of each net component, and its derivative.
@@ -302,10 +312,9 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     // The factors of each part's block, split at the values several parts
     // read (their bodies' kinematics, stage 0) from what each part
     // computes alone (stage 1).
-    let is_leaf = |g: &Graph, e: ExprId| g.node(e).children().next().is_none();
     let mut part_factors: Vec<Vec<ExprId>> = Vec::new();
     let unique = |mut mine: Vec<ExprId>, g: &Graph| {
-        mine.retain(|&e| !is_leaf(g, e));
+        mine.retain(|&e| !g.is_leaf(e));
         let mut seen = std::collections::HashSet::new();
         mine.retain(|e| seen.insert(*e));
         mine
@@ -335,7 +344,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     for (part, (originals, rebuilt)) in part_factors.iter().zip(own).enumerate() {
         let mut map = HashMap::new();
         for (&e, r) in originals.iter().zip(rebuilt) {
-            let leaf = if is_leaf(&cx.g, r) {
+            let leaf = if cx.g.is_leaf(r) {
                 r
             } else {
                 *own_leaf.entry(r).or_insert_with(|| {
@@ -404,7 +413,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
         push_block(block, part, &mut cx.g);
     }
     // The blocks' values are added to their entries after the last stage,
-    // in law order, from a table (`Staged::sums`): data, not code.
+    // in part order, from a table (`Staged::sums`): data, not code.
     let n_factors = shared.len() + own_values.len();
     let mut block_values = Vec::new();
     let mut block_groups = Vec::new();
@@ -504,7 +513,7 @@ pub fn compile(model: &Model) -> Result<CompiledModel, CompileError> {
     })
 }
 
-/// Columns of a law's Jacobian block computed by one kernel call: a
+/// Columns of a part's Jacobian block computed by one kernel call: a
 /// contact's block (about 26 columns, 2 200 operations) in four calls.
 const BLOCK_COLUMNS: usize = 8;
 
