@@ -33,9 +33,10 @@ use std::time::Instant;
 
 use diffsol_bdf::{DiffsolSettings, LinearAlgebra};
 use models::rig::{self, Direction, Load, RigCase, DRIVE_START};
-use models::wagon::{FreightWagon, Wagon};
+use models::wagon::FreightWagon;
 use runtime::solver::{Park, ParkOptions, Recorder};
 use runtime::System;
+use vehicle_empty::Wagon;
 
 /// One run: the compared output on the grid, the solver's work and the
 /// integration's wall time.

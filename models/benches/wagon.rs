@@ -6,10 +6,11 @@
 //! leading wheelset pushed 3 mm aside and run for 0.05 s.
 
 use interp::RunTimeModel;
-use models::wagon::{FreightWagon, Wagon};
+use models::wagon::FreightWagon;
 use runtime::solver::{IterationMatrix, Park, Recorder};
 use runtime::System;
 use std::sync::OnceLock;
+use vehicle_empty::Wagon;
 
 fn main() {
     divan::main();

@@ -8,7 +8,7 @@
 use codegen::repeat::Layout;
 
 fn main() {
-    let wagon = codegen::compile_source(models::wagon::Wagon::SOURCE).expect("the wagon compiles");
+    let wagon = codegen::compile_source(vehicle_empty::Wagon::SOURCE).expect("the wagon compiles");
     let mut programs = vec![
         ("law inputs".to_string(), &wagon.law_inputs),
         ("rhs".to_string(), &wagon.rhs),

@@ -1,8 +1,9 @@
 //! Vehicles and rigs written in the DSL: the validation models, the
-//! friction-wedge rig and the freight wagon, with the helpers that set them
-//! up (static drops, settling, solver settings).
+//! friction-wedge rig, and what every freight wagon of `models/wagon.model`
+//! shares (static drops, settling, solver settings, the registry's types).
+//! The compiled wagons are crates of their own under `vehicles/`.
 
+pub mod registry;
 pub mod rig;
 pub mod validation;
 pub mod wagon;
-pub mod wagon_variants;

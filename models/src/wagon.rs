@@ -1,7 +1,9 @@
-//! The empty freight wagon of reference-wagon.md section 1 in the DSL (`Wagon`), the
-//! single wheelset it is checked with (`LoadedWheelset`), their static
-//! drops, settling and solver settings. The hunting run is the `wagon`
-//! program's (`wagon/src/hunting.rs`).
+//! What every freight wagon of `models/wagon.model` shares (the empty
+//! wagon of reference-wagon.md section 1 is `vehicle_empty::Wagon`): the
+//! single wheelset it is checked with (`LoadedWheelset`), static drops,
+//! settling, solver settings, and the traits the studies reach a wagon
+//! through ([`FreightWagon`], [`HuntingVehicle`]). The hunting run is the
+//! `studies` crate's (`studies/src/hunting.rs`).
 //!
 //! # Assumptions (not in reference-wagon.md; to be merged into `models/ASSUMPTIONS.md`)
 //! - Axle load of the single wheelset: the empty wagon's total mass shared by
@@ -133,22 +135,6 @@ model! {
     output rail_force_z = rails.fz;
 }
 
-model! {
-    /// The empty freight wagon on two three-piece bogies (reference-wagon.md section 1):
-    /// 19 bodies, 114 degrees of freedom, on straight S1002 / UIC 60 track at
-    /// forward speed `speed` with an optional half-sine lateral irregularity
-    /// (reference-wagon.md section 6). Written in `models/wagon.model`, the wedge in
-    /// `models/library/friction_wedge.model` (shared with `crate::rig`); the
-    /// rest in the module doc. Every number that does not change the
-    /// structure is a run-time parameter with a declared range, so numeric
-    /// variants are parameter files (`models/variants/`); structural ones
-    /// extend the file (`crate::wagon_variants`).
-    pub struct Wagon;
-    include "wagon.model";
-}
-
-impl FreightWagon for Wagon {}
-
 /// Bodies of one bogie (instance prefix `front.` or `rear.`).
 pub const BOGIE_BODIES: [&str; 9] = [
     "wheelset_front",
@@ -244,7 +230,8 @@ pub fn static_deflection(car_body_mass: f64) -> f64 {
 /// that extends it): the parameters and names the studies use, read by
 /// name through [`ModelInfo`], and its set-up (static start, settling,
 /// solver settings). A compiled wagon model implements it with `impl
-/// FreightWagon for Model {}`; `wagon_variants` checks that each has the
+/// FreightWagon for Model {}`; the registry's test (`wagon/tests/variants.rs`)
+/// checks that each has the
 /// parameters these methods read.
 pub trait FreightWagon: ModelInfo + Sized {
     /// The model with its default parameters at forward speed `speed`, on
@@ -345,6 +332,73 @@ pub trait FreightWagon: ModelInfo + Sized {
         solver_options(Self::STATE_NAMES.iter().copied())
     }
 }
+
+/// What the hunting, sweep and critical-speed studies need of a vehicle.
+pub trait HuntingVehicle: System {
+    /// Sets the forward speed; the wheelsets' nominal spin (speed / r0)
+    /// follows it, as it is written in terms of the parameter.
+    fn set_speed(&mut self, speed: f64);
+    /// The half-sine lateral irregularity: amplitude [m], wavelength [m],
+    /// start (track distance) [m]; amplitude 0 for smooth track.
+    fn set_irregularity(&mut self, amplitude: f64, wavelength: f64, start: f64);
+    /// Settles from its near-equilibrium start at the current speed for
+    /// `duration` seconds on smooth track; returns the settled state.
+    fn settle(&mut self, duration: f64) -> Result<(Vec<f64>, SolveStats), SolveError>;
+    /// The vehicle's solver settings (tolerances per kind of state).
+    fn solver_options(&self) -> ParkOptions;
+    /// Nominal longitudinal position of the leading wheelset [m].
+    fn leading_wheelset_x(&self) -> f64;
+    /// Unit of an output, as the DSL inferred it ("N", "m", ...).
+    fn output_unit(&self, name: &str) -> Option<&'static str>;
+    /// Run-time parameters: name, SI unit, value.
+    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
+    /// The declared range of each parameter (SI), in the order of `parameters`.
+    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>];
+    /// Each parameter's default and range as the model writes them.
+    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]);
+    /// Sets a run-time parameter by name (SI value).
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
+}
+
+/// Every wagon of `models/wagon.model` (baseline or variant) is a hunting vehicle.
+impl<W: FreightWagon> HuntingVehicle for W {
+    fn set_speed(&mut self, speed: f64) {
+        FreightWagon::set_speed(self, speed);
+    }
+    fn set_irregularity(&mut self, amplitude: f64, wavelength: f64, start: f64) {
+        FreightWagon::set_irregularity(self, amplitude, wavelength, start);
+    }
+    fn settle(&mut self, duration: f64) -> Result<(Vec<f64>, SolveStats), SolveError> {
+        FreightWagon::settle(self, duration, &mut Recorder::none())
+    }
+    fn solver_options(&self) -> ParkOptions {
+        W::solver_options()
+    }
+    fn leading_wheelset_x(&self) -> f64 {
+        LEADING_WHEELSET_X
+    }
+    fn output_unit(&self, name: &str) -> Option<&'static str> {
+        let names = self.output_names();
+        let i = names.iter().position(|n| n == name)?;
+        W::output_units().get(i).copied()
+    }
+    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)> {
+        FreightWagon::parameters(self)
+    }
+    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>] {
+        W::parameter_ranges()
+    }
+    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]) {
+        W::parameters_as_written()
+    }
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        runtime::ModelInfo::set_parameter(self, name, value)
+    }
+}
+
+/// The wagons' leading wheelset: front bogie centre at 4.325 m, its front
+/// axle 0.925 m ahead [m].
+pub const LEADING_WHEELSET_X: f64 = 4.325 + 0.925;
 
 /// What the set-up needs of a wagon of `models/wagon.model`, whether its
 /// code was generated or it runs from a model file: a system with its

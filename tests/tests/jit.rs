@@ -9,10 +9,11 @@ use models::validation::{
     FreeRigidBody, HingedBarOnContact, HubWithPendulums, MassOnSpring,
     PendulumOnAcceleratingCarriage, SimplePendulum, SliderOnSpring, TwoBodyBushing,
 };
-use models::wagon::{LoadedWheelset, Wagon};
-use models::wagon_variants::WagonConstantContact;
+use models::wagon::LoadedWheelset;
 use runtime::System;
 use tests::perturbed;
+use vehicle_constant_contact::WagonConstantContact;
+use vehicle_empty::Wagon;
 
 /// The models `models` ships, by name, with their sources and the spread
 /// of the states tried around their initial states.

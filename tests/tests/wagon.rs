@@ -4,7 +4,7 @@
 //! against finite differences at a running state.
 
 use models::wagon::{
-    empty_axle_load, mass, FreightWagon, LoadedWheelset, StateKind, Wagon, AXLE_LOADS,
+    empty_axle_load, mass, FreightWagon, LoadedWheelset, StateKind, AXLE_LOADS,
     CONTACT_HALF_DISTANCE, GRAVITY, NOMINAL_RADIUS,
 };
 use runtime::solver::{Park, ParkOptions, Recorder};
@@ -12,6 +12,7 @@ use runtime::wheel_rail::conicity::{contact_table, static_penetration, DeltaR};
 use runtime::wheel_rail::WheelRailElement;
 use runtime::System;
 use tests::check_jacobian;
+use vehicle_empty::Wagon;
 
 fn state_index(sys: &dyn System, name: &str) -> usize {
     (0..sys.n_states())

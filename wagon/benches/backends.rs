@@ -7,11 +7,12 @@
 //!
 //! Run: `cargo bench -p wagon --bench backends`
 
-use wagon::flange::standard_onset;
-use wagon::hunting::{run_hunting, HuntingCase};
-use wagon::vehicle::{self, Backend, HuntingVehicle};
+use studies::flange::standard_onset;
+use studies::hunting::{run_hunting, HuntingCase};
+use studies::vehicle::{self, Backend, HuntingVehicle};
 
 fn main() {
+    studies::vehicle::install(vehicles::REGISTRY);
     divan::main();
 }
 

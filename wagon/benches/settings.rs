@@ -12,9 +12,9 @@
 use models::rig::{self, Direction, Load, RigCase};
 use models::wagon::StateKind;
 use runtime::solver::ParkOptions;
-use wagon::flange::standard_onset;
-use wagon::hunting::{run_hunting_with, HuntingCase};
-use wagon::vehicle::{self, HuntingVehicle};
+use studies::flange::standard_onset;
+use studies::hunting::{run_hunting_with, HuntingCase};
+use studies::vehicle::{self, HuntingVehicle};
 
 /// A setting of the wagon's and its alternative, as a change of options.
 struct Setting {
@@ -88,6 +88,7 @@ const RIG_SETTINGS: &[(&str, &str, fn(&mut ParkOptions))] = &[
 ];
 
 fn main() {
+    studies::vehicle::install(vehicles::REGISTRY);
     wagon_settings();
     rig_settings();
 }

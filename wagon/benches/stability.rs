@@ -7,12 +7,13 @@
 //! Run: `cargo bench -p wagon --bench stability`
 
 use runtime::laws::FrictionLinearisation;
-use wagon::flange::standard_onset;
-use wagon::hunting::{run_hunting, HuntingCase};
-use wagon::linear::stability_scan;
-use wagon::vehicle::{self, HuntingVehicle};
+use studies::flange::standard_onset;
+use studies::hunting::{run_hunting, HuntingCase};
+use studies::linear::stability_scan;
+use studies::vehicle::{self, HuntingVehicle};
 
 fn main() {
+    studies::vehicle::install(vehicles::REGISTRY);
     divan::main();
 }
 

@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
-use wagon::cli::{self, CliError};
+use studies::cli::{self, CliError};
 
 /// Multibody dynamics of a freight wagon with three-piece bogies.
 ///
@@ -69,6 +69,7 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    studies::vehicle::install(vehicles::REGISTRY);
     let wagon = Wagon::parse();
     let command = wagon
         .command

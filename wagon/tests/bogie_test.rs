@@ -3,8 +3,8 @@
 //! friction couple and a spring's lever (warp).
 
 use models::wagon::{axle_load, mass, GRAVITY};
-use wagon::bogie_test::{run_bogie_test, BogieTest, BogieTestResult, StandSettings};
-use wagon::vehicle::vehicle;
+use studies::bogie_test::{run_bogie_test, BogieTest, BogieTestResult, StandSettings};
+use studies::vehicle::vehicle;
 
 /// A short cycle (the hand calculations hold at any slow rate).
 fn settings() -> StandSettings {
@@ -28,6 +28,7 @@ fn run(test: BogieTest, set: &[(&str, f64)]) -> BogieTestResult {
 /// bearings' 4 mm gap stays open, and the stand carries the whole weight.
 #[test]
 fn rotation_meets_the_centre_plates_friction_moment() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let r = run(BogieTest::Rotation, &[]);
     let plate_load = mass::CAR_BODY_EMPTY * GRAVITY / 2.0;
     let sliding = 0.17 * plate_load * 0.14;
@@ -72,6 +73,7 @@ fn rotation_meets_the_centre_plates_friction_moment() {
 /// (each end 0.978 m from its frame) adds k (2 x 0.978 m)^2 of stiffness.
 #[test]
 fn warp_meets_the_crowns_friction_couple_and_a_braces_lever() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let base = run(BogieTest::Warp, &[]);
     let close_crowns = run(BogieTest::Warp, &[("axle_box_crown_half_spacing", 0.05)]);
     let box_load = axle_load(mass::CAR_BODY_EMPTY) / 2.0;

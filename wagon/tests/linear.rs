@@ -1,4 +1,4 @@
-//! The wagon's linear analysis (wagon::linear, `wagon modes`, `wagon
+//! The wagon's linear analysis (studies::linear, `wagon modes`, `wagon
 //! stability`) against independent values: the bounce of the car body on
 //! its spring sets (reference-wagon.md section 4's resonance formula), a damped wagon at
 //! rest, and the commands' files.
@@ -10,10 +10,10 @@ use models::wagon::{mass, BOGIE_VERTICAL_STIFFNESS};
 use runtime::laws::FrictionLinearisation;
 use runtime::linear::{kinetic_weights, Modes};
 use std::f64::consts::PI;
-use wagon::linear::{equilibrium_residual, modes_about, settled_state};
+use studies::linear::{equilibrium_residual, modes_about, settled_state};
 
 fn wagon_modes(friction: FrictionLinearisation) -> (Modes, f64) {
-    let entry = wagon::vehicle::vehicle("empty").unwrap();
+    let entry = studies::vehicle::vehicle("empty").unwrap();
     let mut w = entry.build().unwrap();
     let y = settled_state(w.as_mut(), 1.0).unwrap();
     let (residual, _) = equilibrium_residual(w.as_mut(), &y);
@@ -26,6 +26,7 @@ fn wagon_modes(friction: FrictionLinearisation) -> (Modes, f64) {
 
 #[test]
 fn car_body_bounces_on_the_spring_sets_at_the_resonance_formula() {
+    studies::vehicle::install(vehicles::REGISTRY);
     // Friction held: the wedges ride with the bolsters and only the springs
     // carry the bounce, as in reference-wagon.md section 4's formula (5.47 Hz empty).
     let (modes, residual) = wagon_modes(FrictionLinearisation::Held);
@@ -52,6 +53,7 @@ fn car_body_bounces_on_the_spring_sets_at_the_resonance_formula() {
 
 #[test]
 fn every_mode_of_the_wagon_at_rest_is_damped() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let (modes, _) = wagon_modes(FrictionLinearisation::Stuck);
     assert!(modes.residual < 1e-10, "eigen residual {}", modes.residual);
     assert!(
@@ -81,6 +83,7 @@ fn names(modes: &Modes) -> Vec<String> {
 
 #[test]
 fn modes_command_writes_its_table_chart_and_summary() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let dir = std::env::temp_dir().join(format!("wagon-modes-{}", std::process::id()));
     let out = wagon(&["modes", "--out", dir.to_str().unwrap()]);
     assert_ok(&out);
@@ -100,6 +103,7 @@ fn modes_command_writes_its_table_chart_and_summary() {
 
 #[test]
 fn stability_command_reports_the_crossing_or_its_absence() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let dir = std::env::temp_dir().join(format!("wagon-stability-{}", std::process::id()));
     let out = wagon(&[
         "stability",
@@ -157,6 +161,7 @@ fn stability_command_reports_the_crossing_or_its_absence() {
 
 #[test]
 fn linear_commands_refuse_bad_settings() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let dir = std::env::temp_dir().join(format!("wagon-linear-bad-{}", std::process::id()));
     let d = dir.to_str().unwrap();
     assert_refused(

@@ -10,7 +10,7 @@ mod common;
 use common::{assert_ok, assert_refused, read_json, wagon};
 use runtime::solver::{Park, Recorder};
 use runtime::System;
-use wagon::vehicle::{vehicle, vehicle_on, Backend, HuntingVehicle};
+use studies::vehicle::{vehicle, vehicle_on, Backend, HuntingVehicle};
 
 /// The baseline's file, from the test's working directory (the crate's).
 const BASELINE: &str = "../models/wagon.model";
@@ -35,6 +35,7 @@ fn pushed(w: &mut dyn HuntingVehicle) -> Vec<f64> {
 
 #[test]
 fn the_baseline_file_on_either_backend_responds_as_the_compiled_baseline() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let mut compiled = vehicle("empty").unwrap().build().unwrap();
     let b = pushed(compiled.as_mut());
     let i = state_index(compiled.as_ref(), "front.wheelset_front.y");
@@ -61,6 +62,7 @@ fn the_baseline_file_on_either_backend_responds_as_the_compiled_baseline() {
 
 #[test]
 fn the_command_line_runs_a_model_file_on_each_backend() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let base = std::env::temp_dir().join(format!("model-file-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     let mut amplitudes = Vec::new();
@@ -116,6 +118,7 @@ fn the_command_line_runs_a_model_file_on_each_backend() {
 
 #[test]
 fn a_mistake_in_a_model_file_is_shown_where_it_is() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let dir = std::env::temp_dir().join(format!("model-file-bad-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("library")).unwrap();
@@ -170,6 +173,7 @@ fn a_mistake_in_a_model_file_is_shown_where_it_is() {
 /// into two shards and merged gives the table of the same sweep run whole.
 #[test]
 fn a_model_file_sweep_in_shards_merges_into_the_whole_sweep() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let base = std::env::temp_dir().join(format!("model-file-shards-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     let dir = |name: &str| base.join(name).to_str().unwrap().to_string();

@@ -1,6 +1,6 @@
 //! `plot::lines` writes a PNG file that is not blank.
 
-use wagon::plot::{lines, PlotSpec, Series};
+use studies::plot::{lines, PlotSpec, Series};
 
 #[test]
 fn a_png_with_two_series_is_written() {

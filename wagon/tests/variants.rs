@@ -1,5 +1,5 @@
 //! Every registered wagon, compiled model or parameter-file variant
-//! (`wagon::vehicle::vehicles`): at rest it carries its weight equally on
+//! (`studies::vehicle::vehicles`): at rest it carries its weight equally on
 //! four axles, the constant-contact side bearings carry their preload, the
 //! generated Jacobian equals differences of the rhs at a running state;
 //! snapshots of each compiled model's generated-code summary and of every
@@ -10,8 +10,8 @@
 use models::wagon::{mass, StateKind, AXLE_LOADS, GRAVITY};
 use runtime::solver::{Park, Recorder};
 use runtime::System;
+use studies::vehicle::{vehicles, HuntingVehicle, VehicleEntry};
 use tests::{check_jacobian_with_steps, perturbed};
-use wagon::vehicle::{vehicles, HuntingVehicle, VehicleEntry};
 
 fn output(sys: &mut dyn System, t: f64, y: &[f64], name: &str) -> f64 {
     let names = sys.output_names();
@@ -68,6 +68,7 @@ fn pushed_run(
 
 #[test]
 fn the_registry_holds_the_compiled_models_and_the_variant_files() {
+    studies::vehicle::install(vehicles::REGISTRY);
     let all = all();
     let names: Vec<&str> = all.iter().map(|(e, _)| e.name).collect();
     assert_eq!(
@@ -99,6 +100,7 @@ fn the_registry_holds_the_compiled_models_and_the_variant_files() {
 /// constant-contact pads carry their 10 kN preload within 5 %.
 #[test]
 fn every_wagon_at_rest_carries_its_weight_on_four_axles() {
+    studies::vehicle::install(vehicles::REGISTRY);
     for (entry, mut wagon) in all() {
         let name = entry.name;
         wagon.set_speed(1.0);
@@ -148,6 +150,7 @@ fn every_wagon_at_rest_carries_its_weight_on_four_axles() {
 /// wheelset pushed 3 mm aside), nudged off the friction laws' kinks.
 #[test]
 fn every_wagon_jacobian_matches_differences_at_speed() {
+    studies::vehicle::install(vehicles::REGISTRY);
     for (entry, mut wagon) in all() {
         let y = pushed_run(
             wagon.as_mut(),
@@ -182,6 +185,7 @@ fn every_wagon_jacobian_matches_differences_at_speed() {
 /// the Jacobian pattern's nonzeros per state (a variant shares its model's).
 #[test]
 fn generated_code_summaries() {
+    studies::vehicle::install(vehicles::REGISTRY);
     for (entry, wagon) in all().into_iter().filter(|(e, _)| e.variant.is_none()) {
         let pattern = wagon.jacobian_pattern();
         let mut rows = vec![0usize; wagon.n_states()];
@@ -212,6 +216,7 @@ fn generated_code_summaries() {
 /// 70 kN with the solver's step sequence).
 #[test]
 fn short_hunting_responses() {
+    studies::vehicle::install(vehicles::REGISTRY);
     for (entry, mut wagon) in all() {
         let mut rec = Recorder::every(1e-3);
         pushed_run(wagon.as_mut(), 23.0, 5e-3, (0.1, 0.6), &mut rec);

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 /// The compiled model edited for the rebuild, and the edit: a damping of
 /// the constant-contact side bearings.
-pub const EDITED_FILE: &str = "models/src/wagon_variants.rs";
+pub const EDITED_FILE: &str = "vehicles/constant-contact/src/lib.rs";
 pub const EDIT_FROM: &str = "cc: 15 kN s/m";
 pub const EDIT_TO: &str = "cc: 16 kN s/m";
 

@@ -4,88 +4,22 @@
 //! extending it (speed and irregularity parameters, settling to static
 //! equilibrium, the outputs `lead_lateral` and `lead_lateral_velocity` of
 //! the leading wheelset; the plots also read the bodies of [`WHEELSETS`] and
-//! [`CAR_BODY`] and the outputs [`RAIL_FORCES_Y`]). Every compiled model
-//! and parameter-file variant listed in `models::wagon_variants` is one here
-//! too (`docs/authoring.md`).
+//! [`CAR_BODY`] and the outputs [`RAIL_FORCES_Y`]). The compiled models and
+//! parameter-file variants are those of the registry the program installs
+//! ([`install`]; the `vehicles` crate's list, `docs/authoring.md`), and
+//! any model file by its path.
 
 use crate::model_file::LoadedModel;
 use crate::parameter_file::ParameterFile;
-use models::wagon::{FreightWagon, StateKind};
-use models::wagon_variants::{visit_wagon, WagonVisitor, WAGON_MODELS, WAGON_VARIANTS};
-use runtime::solver::{ParkOptions, Recorder, SolveError, SolveStats};
-use runtime::system::System;
+use models::registry::{CompiledWagon, Registry};
+use models::wagon::StateKind;
+pub use models::wagon::{HuntingVehicle, LEADING_WHEELSET_X};
+use std::sync::OnceLock;
 
 /// Output: the leading wheelset's lateral displacement [m].
 pub const LEAD_LATERAL: &str = "lead_lateral";
 /// Output: the leading wheelset's lateral velocity [m/s].
 pub const LEAD_LATERAL_VELOCITY: &str = "lead_lateral_velocity";
-
-/// What the hunting, sweep and critical-speed studies need of a vehicle.
-pub trait HuntingVehicle: System {
-    /// Sets the forward speed; the wheelsets' nominal spin (speed / r0)
-    /// follows it, as it is written in terms of the parameter.
-    fn set_speed(&mut self, speed: f64);
-    /// The half-sine lateral irregularity: amplitude [m], wavelength [m],
-    /// start (track distance) [m]; amplitude 0 for smooth track.
-    fn set_irregularity(&mut self, amplitude: f64, wavelength: f64, start: f64);
-    /// Settles from its near-equilibrium start at the current speed for
-    /// `duration` seconds on smooth track; returns the settled state.
-    fn settle(&mut self, duration: f64) -> Result<(Vec<f64>, SolveStats), SolveError>;
-    /// The vehicle's solver settings (tolerances per kind of state).
-    fn solver_options(&self) -> ParkOptions;
-    /// Nominal longitudinal position of the leading wheelset [m].
-    fn leading_wheelset_x(&self) -> f64;
-    /// Unit of an output, as the DSL inferred it ("N", "m", ...).
-    fn output_unit(&self, name: &str) -> Option<&'static str>;
-    /// Run-time parameters: name, SI unit, value.
-    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)>;
-    /// The declared range of each parameter (SI), in the order of `parameters`.
-    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>];
-    /// Each parameter's default and range as the model writes them.
-    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]);
-    /// Sets a run-time parameter by name (SI value).
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String>;
-}
-
-/// Every wagon of `models/wagon.model` (baseline or variant) is a hunting vehicle.
-impl<W: FreightWagon> HuntingVehicle for W {
-    fn set_speed(&mut self, speed: f64) {
-        FreightWagon::set_speed(self, speed);
-    }
-    fn set_irregularity(&mut self, amplitude: f64, wavelength: f64, start: f64) {
-        FreightWagon::set_irregularity(self, amplitude, wavelength, start);
-    }
-    fn settle(&mut self, duration: f64) -> Result<(Vec<f64>, SolveStats), SolveError> {
-        FreightWagon::settle(self, duration, &mut Recorder::none())
-    }
-    fn solver_options(&self) -> ParkOptions {
-        W::solver_options()
-    }
-    fn leading_wheelset_x(&self) -> f64 {
-        LEADING_WHEELSET_X
-    }
-    fn output_unit(&self, name: &str) -> Option<&'static str> {
-        let names = self.output_names();
-        let i = names.iter().position(|n| n == name)?;
-        W::output_units().get(i).copied()
-    }
-    fn parameters(&self) -> Vec<(&'static str, &'static str, f64)> {
-        FreightWagon::parameters(self)
-    }
-    fn parameter_ranges(&self) -> &'static [Option<(f64, f64)>] {
-        W::parameter_ranges()
-    }
-    fn parameters_as_written(&self) -> (&'static [&'static str], &'static [&'static str]) {
-        W::parameters_as_written()
-    }
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
-        runtime::ModelInfo::set_parameter(self, name, value)
-    }
-}
-
-/// The wagons' leading wheelset: front bogie centre at 4.325 m, its front
-/// axle 0.925 m ahead [m].
-pub const LEADING_WHEELSET_X: f64 = 4.325 + 0.925;
 
 /// How a vehicle's programs run (`--backend`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -144,17 +78,9 @@ impl VehicleEntry {
     /// A new simulator of this model on its parameters (a variant's file
     /// applied to its model's defaults).
     pub fn build(&self) -> Result<Box<dyn HuntingVehicle>, String> {
-        struct Build;
-        impl WagonVisitor for Build {
-            type Output = Box<dyn HuntingVehicle>;
-            fn visit<W: FreightWagon + 'static>(self, _: &'static str) -> Self::Output {
-                Box::new(W::default())
-            }
-        }
         let mut vehicle: Box<dyn HuntingVehicle> = match (&self.loaded, self.backend) {
             (Some(loaded), backend) => Box::new(loaded.build(backend)?),
-            (None, _) => visit_wagon(self.compiled, Build)
-                .ok_or_else(|| format!("{}: no compiled model `{}`", self.name, self.compiled))?,
+            (None, _) => (self.compiled_model()?.build)(),
         };
         if let Some(file) = &self.variant {
             file.apply(vehicle.as_mut(), &[], "")?;
@@ -165,13 +91,6 @@ impl VehicleEntry {
     /// This vehicle on `backend`: a compiled model on the JIT or the
     /// interpreter is compiled again from its source (`ModelInfo::SOURCE`).
     pub fn on(mut self, backend: Backend) -> Result<VehicleEntry, String> {
-        struct Source;
-        impl WagonVisitor for Source {
-            type Output = &'static str;
-            fn visit<W: FreightWagon + 'static>(self, _: &'static str) -> Self::Output {
-                W::SOURCE
-            }
-        }
         match (backend, &self.loaded) {
             (Backend::Compiled, Some(_)) => {
                 return Err(format!(
@@ -180,8 +99,7 @@ impl VehicleEntry {
                 ))
             }
             (Backend::Jit | Backend::Interpreter, None) => {
-                let source = visit_wagon(self.compiled, Source)
-                    .ok_or_else(|| format!("{}: no compiled model `{}`", self.name, self.compiled))?;
+                let source = self.compiled_model()?.source;
                 self.loaded = Some(LoadedModel::of_source(self.compiled, source)?);
             }
             _ => {}
@@ -189,6 +107,35 @@ impl VehicleEntry {
         self.backend = backend;
         Ok(self)
     }
+
+    /// The registry's compiled model this vehicle runs.
+    fn compiled_model(&self) -> Result<&'static CompiledWagon, String> {
+        registry()?
+            .compiled(self.compiled)
+            .ok_or_else(|| format!("{}: no compiled model `{}`", self.name, self.compiled))
+    }
+}
+
+static REGISTRY: OnceLock<Registry> = OnceLock::new();
+
+/// Makes `registry`'s wagons the ones `--model` names. The program calls it
+/// first in `main` (with `vehicles::REGISTRY`), a test before it runs a
+/// registered wagon; a second call keeps the first registry.
+pub fn install(registry: Registry) {
+    let _ = REGISTRY.set(registry);
+}
+
+/// The `vehicles` crate's registry, for the unit tests that run a registered wagon.
+#[cfg(test)]
+pub(crate) fn install_for_tests() {
+    install(vehicles::REGISTRY);
+}
+
+/// The installed registry, or an error saying how to install one.
+fn registry() -> Result<&'static Registry, String> {
+    REGISTRY.get().ok_or_else(|| {
+        "no wagon models are registered: call studies::vehicle::install(vehicles::REGISTRY) before running one".to_string()
+    })
 }
 
 /// The vehicles `--model` can name: the compiled models, then the
@@ -196,25 +143,26 @@ impl VehicleEntry {
 /// does not parse or names no compiled model is an error here (the
 /// registry's test runs every one).
 pub fn vehicles() -> Result<Vec<VehicleEntry>, String> {
-    let mut entries: Vec<VehicleEntry> = WAGON_MODELS
+    let registry = registry()?;
+    let mut entries: Vec<VehicleEntry> = registry
+        .compiled
         .iter()
-        .map(|(name, description)| VehicleEntry {
-            name,
-            description: description.to_string(),
-            compiled: name,
+        .map(|c| VehicleEntry {
+            name: c.name,
+            description: c.line.to_string(),
+            compiled: c.name,
             variant: None,
             loaded: None,
             backend: Backend::Compiled,
         })
         .collect();
-    for v in WAGON_VARIANTS {
+    for v in registry.files {
         let file = ParameterFile::parse(v.path, v.text)?;
         let compiled = file.model.as_deref().unwrap_or(DEFAULT_MODEL);
-        let compiled = WAGON_MODELS
-            .iter()
-            .map(|(n, _)| *n)
-            .find(|n| *n == compiled)
-            .ok_or_else(|| format!("{}: model `{compiled}` is not a compiled model", v.path))?;
+        let compiled = registry
+            .compiled(compiled)
+            .ok_or_else(|| format!("{}: model `{compiled}` is not a compiled model", v.path))?
+            .name;
         entries.push(VehicleEntry {
             name: v.name,
             description: file.description.clone().unwrap_or_default(),
@@ -309,6 +257,7 @@ mod tests {
 
     #[test]
     fn the_default_model_is_registered_and_unknown_names_list_the_known_ones() {
+        install_for_tests();
         assert_eq!(vehicle(DEFAULT_MODEL).unwrap().name, DEFAULT_MODEL);
         let e = vehicle("tank-wagon").err().unwrap();
         assert!(
@@ -319,6 +268,7 @@ mod tests {
 
     #[test]
     fn the_wagon_has_the_hunting_outputs_with_their_units() {
+        install_for_tests();
         let wagon = vehicle(DEFAULT_MODEL).unwrap().build().unwrap();
         assert_eq!(wagon.output_unit(LEAD_LATERAL), Some("m"));
         assert_eq!(wagon.output_unit(LEAD_LATERAL_VELOCITY), Some("m/s"));

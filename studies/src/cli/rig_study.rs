@@ -7,8 +7,9 @@ use super::output::OutputDir;
 use super::rig::plot_loops;
 use super::CliError;
 use crate::plot::{self, PlotSpec, Series};
+use faer::linalg::solvers::SolveLstsq;
+use faer::Mat;
 use models::rig::{self, Direction, Load, RigCase, RigError, RigResult};
-use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -190,16 +191,19 @@ fn polynomial_residual(x: &[f64], y: &[f64], degree: usize) -> Vec<f64> {
             (lo.min(v), hi.max(v))
         });
     let (mid, half_span) = (0.5 * (lo + hi), (0.5 * (hi - lo)).max(f64::MIN_POSITIVE));
-    let basis = DMatrix::from_fn(x.len(), terms, |i, j| {
+    let basis = Mat::from_fn(x.len(), terms, |i, j| {
         ((x[i] - mid) / half_span).powi(j as i32)
     });
-    let y = DVector::from_column_slice(y);
-    let coefficients = basis
-        .clone()
-        .svd(true, true)
-        .solve(&y, 1e-12)
-        .expect("the SVD was computed with U and V");
-    (y - basis * coefficients).iter().copied().collect()
+    let rhs = Mat::from_fn(y.len(), 1, |i, _| y[i]);
+    let coefficients = basis.qr().solve_lstsq(&rhs);
+    let fit = &basis * &coefficients;
+    let residual: Vec<f64> = (0..y.len()).map(|i| y[i] - fit[(i, 0)]).collect();
+    // Repeated abscissae leave the basis rank-deficient: no fit, as for too few points.
+    if residual.iter().all(|r| r.is_finite()) {
+        residual
+    } else {
+        Vec::new()
+    }
 }
 
 /// The mid-stroke residuals the ringing is the RMS of, one curve per run
@@ -508,6 +512,12 @@ mod tests {
         let x_mm: Vec<f64> = x.iter().map(|v| 2e-3 + 5e-3 * v).collect();
         let r_mm = polynomial_residual(&x_mm, &y, 3);
         assert!(r.iter().zip(&r_mm).all(|(a, b)| (a - b).abs() < 1e-9));
+    }
+
+    /// One abscissa repeated fits no cubic: no residual, not NaN.
+    #[test]
+    fn a_repeated_abscissa_gives_no_residual() {
+        assert!(polynomial_residual(&[0.3; 10], &[1.0; 10], 3).is_empty());
     }
 
     /// The ringing order is the model's, not the solver's: with every
