@@ -3,7 +3,7 @@
 //! for reports and papers; the SVG's curves are thinned to what a page can
 //! show (their extremes kept).
 //!
-//! Text is rendered with DejaVu Sans bundled in `wagon/assets/` (licence
+//! Text is rendered with DejaVu Sans bundled in `studies/assets/` (licence
 //! beside it) and registered with plotters' `ab_glyph` font backend, so plots
 //! render on a machine with no system fonts.
 
