@@ -142,6 +142,33 @@ fn padded((lo, hi): Range) -> Range {
     (lo - pad, hi + pad)
 }
 
+/// Draws with `draw` into RGB pixels and writes them to `path` as a PNG
+/// (by the `png` crate: plotters' own encoder brings the whole `image`
+/// crate into the build).
+fn write_png(
+    path: &Path,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError>,
+) -> Result<(), PlotError> {
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    draw(&BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area())?;
+    let failed = |reason: String| PlotError::Draw {
+        path: path.display().to_string(),
+        reason,
+    };
+    let file = std::fs::File::create(path).map_err(|e| failed(e.to_string()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), WIDTH, HEIGHT);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    // Adaptive filtering, as plotters' encoder had: a plot's flat areas
+    // then compress to a fraction.
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| failed(e.to_string()))?;
+    writer
+        .write_image_data(&pixels)
+        .and_then(|()| writer.finish())
+        .map_err(|e| failed(e.to_string()))
+}
+
 /// Draws the series of `spec` as lines into a PNG at `path` and an SVG
 /// beside it.
 pub fn lines(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
@@ -156,8 +183,9 @@ pub fn lines_from_zero(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
 }
 
 fn lines_both(path: &Path, spec: &PlotSpec, from_zero: bool) -> Result<(), PlotError> {
-    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-    draw_lines(&root, spec, &path.display().to_string(), from_zero)?;
+    write_png(path, |root| {
+        draw_lines(root, spec, &path.display().to_string(), from_zero)
+    })?;
     let svg = svg_path(path);
     let thinned: Vec<(Vec<f64>, Vec<f64>)> = spec
         .series
@@ -321,8 +349,9 @@ pub struct ScatterSpec<'a> {
 
 /// Draws `spec` into a PNG at `path` and an SVG beside it.
 pub fn scatter(path: &Path, spec: &ScatterSpec) -> Result<(), PlotError> {
-    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
-    draw_scatter(&root, spec, &path.display().to_string())?;
+    write_png(path, |root| {
+        draw_scatter(root, spec, &path.display().to_string())
+    })?;
     let svg = svg_path(path);
     let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
     draw_scatter(&root, spec, &svg.display().to_string())

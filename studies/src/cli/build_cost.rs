@@ -4,7 +4,7 @@
 //! `--out` and its crates fetched first (`cargo fetch`), so that no timing
 //! holds a download. The two commits build one after the other on the same
 //! machine, so their ratio compares like with like on a machine whose
-//! speed drifts.
+//! speed drifts; so do their `.ci/run`s, last, each from a fresh clone.
 
 use super::CliError;
 use serde_json::{json, Value};
@@ -26,12 +26,20 @@ struct Built {
 
 /// Runs `cargo args` in `dir`, failing with cargo's own message.
 fn cargo(dir: &Path, args: &[&str]) -> Result<Built, CliError> {
-    let line = format!("cargo {}", args.join(" "));
-    eprintln!("figures: {} $ {line}", dir.display());
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    timed(
+        dir,
+        Command::new(cargo).args(args),
+        &format!("cargo {}", args.join(" ")),
+    )
+}
+
+/// Runs `command` (written `line`) in `dir`: its wall time and the crates
+/// cargo compiled in it, or its output's tail if it fails.
+fn timed(dir: &Path, command: &mut Command, line: &str) -> Result<Built, CliError> {
+    eprintln!("figures: {} $ {line}", dir.display());
     let started = Instant::now();
-    let output = Command::new(cargo)
-        .args(args)
+    let output = command
         .current_dir(dir)
         // The clone's own target folder, whatever the caller's is.
         .env_remove("CARGO_TARGET_DIR")
@@ -40,7 +48,8 @@ fn cargo(dir: &Path, args: &[&str]) -> Result<Built, CliError> {
     let seconds = started.elapsed().as_secs_f64();
     let log = String::from_utf8_lossy(&output.stderr);
     if !output.status.success() {
-        let tail: Vec<&str> = log.lines().rev().take(20).collect();
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        let tail: Vec<&str> = log.lines().chain(stdout.lines()).rev().take(20).collect();
         return Err(CliError::Failed(format!(
             "{line} in {} failed:\n{}",
             dir.display(),
@@ -143,6 +152,18 @@ pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
             "--no-run",
         ],
     )?;
+    // CI's whole run, README's test command included, each from a fresh
+    // clone as CI has it.
+    let ci = |commit: &str, name: &str| -> Result<Built, CliError> {
+        let dir = out.join(name);
+        clone_at(root, commit, &dir)?;
+        let built = timed(&dir, Command::new("bash").arg(".ci/run"), "bash .ci/run")?;
+        std::fs::remove_dir_all(&dir)
+            .map_err(|e| CliError::Failed(format!("{}: {e}", dir.display())))?;
+        Ok(built)
+    };
+    let ci_old = ci(&old, "ci-old")?;
+    let ci_new = ci(&new, "ci-new")?;
     let figures = |b: &Built| json!({ "seconds": b.seconds, "compiled": b.compiled });
     Ok(json!({
         "old": old,
@@ -153,5 +174,7 @@ pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
         "test_build_after_edit": figures(&tests),
         "main_after_tests": figures(&main_after_tests),
         "one_test_package": figures(&one_test),
+        "ci_old": figures(&ci_old),
+        "ci_new": figures(&ci_new),
     }))
 }

@@ -36,8 +36,9 @@ pub struct Args {
     pub bench: bool,
     /// docs/performance.md's Build table instead: clones `--old` and this
     /// repository's HEAD under `--out`, builds each from a cold `target/`
-    /// one after the other, then the rebuilds (about 35 minutes on 2 cores;
-    /// run it on an otherwise idle machine).
+    /// one after the other, then the rebuilds, then each one's `.ci/run`
+    /// from a fresh clone (about an hour on 2 cores; run it on an otherwise
+    /// idle machine).
     #[arg(long, conflicts_with_all = ["bench", "check", "quick"])]
     pub build_cost: bool,
     /// With `--build-cost`, the commit the build is compared with.
@@ -1112,6 +1113,7 @@ fn build_cost_rows(runs: &Runs) -> Result<Vec<Row>, String> {
     let old = n("first_build_old.seconds")?;
     let new = n("first_build_new.seconds")?;
     let rebuild = n("rebuild_after_edit.seconds")?;
+    let (ci_old, ci_new) = (n("ci_old.seconds")?, n("ci_new.seconds")?);
     let program = "`cargo build --release -p wagon`".to_string();
     let dash = || "-".to_string();
     Ok(vec![
@@ -1151,6 +1153,14 @@ fn build_cost_rows(runs: &Runs) -> Result<Vec<Row>, String> {
             built("one_test_package")?,
             dash(),
             dash(),
+        ]),
+        timing_row(vec![
+            "CI on a clean clone (README's test command and the checks beside it)".into(),
+            "`bash .ci/run`".into(),
+            format!("{ci_old:.0} s"),
+            format!("{ci_new:.0} s"),
+            format!("{:.2}", ci_new / ci_old),
+            "0.4".into(),
         ]),
     ])
 }
