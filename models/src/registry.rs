@@ -7,7 +7,7 @@
 use crate::wagon::{FreightWagon, HuntingVehicle};
 
 /// A compiled wagon model, as the studies reach it without its type.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub struct CompiledWagon {
     /// The `--model` name.
     pub name: &'static str,
@@ -36,14 +36,6 @@ fn build<W: FreightWagon + 'static>() -> Box<dyn HuntingVehicle> {
     Box::new(W::default())
 }
 
-impl std::fmt::Debug for CompiledWagon {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("CompiledWagon")
-            .field("name", &self.name)
-            .finish_non_exhaustive()
-    }
-}
-
 /// A numeric variant: a parameter file setting run-time parameters of a
 /// compiled model (its `model` key).
 #[derive(Clone, Copy, Debug)]
@@ -66,7 +58,7 @@ pub struct Registry {
 
 impl Registry {
     /// The compiled model called `name`.
-    pub fn compiled(&self, name: &str) -> Option<&'static CompiledWagon> {
+    pub fn model(&self, name: &str) -> Option<&'static CompiledWagon> {
         self.compiled.iter().find(|c| c.name == name)
     }
 }

@@ -111,7 +111,7 @@ impl VehicleEntry {
     /// The registry's compiled model this vehicle runs.
     fn compiled_model(&self) -> Result<&'static CompiledWagon, String> {
         registry()?
-            .compiled(self.compiled)
+            .model(self.compiled)
             .ok_or_else(|| format!("{}: no compiled model `{}`", self.name, self.compiled))
     }
 }
@@ -160,7 +160,7 @@ pub fn vehicles() -> Result<Vec<VehicleEntry>, String> {
         let file = ParameterFile::parse(v.path, v.text)?;
         let compiled = file.model.as_deref().unwrap_or(DEFAULT_MODEL);
         let compiled = registry
-            .compiled(compiled)
+            .model(compiled)
             .ok_or_else(|| format!("{}: model `{compiled}` is not a compiled model", v.path))?
             .name;
         entries.push(VehicleEntry {

@@ -43,6 +43,23 @@ fn a_png_with_two_series_is_written() {
     // A blank 1200 x 800 white PNG compresses to a few kB; text and lines
     // make it several times larger.
     assert!(bytes.len() > 20_000, "only {} bytes", bytes.len());
+    // It decodes to the plot's size in 8-bit RGB, and not every pixel is
+    // the white background.
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes))
+        .read_info()
+        .expect("a PNG header");
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut pixels).expect("the image decodes");
+    assert_eq!((frame.width, frame.height), (1200, 800));
+    assert_eq!(
+        (frame.color_type, frame.bit_depth),
+        (png::ColorType::Rgb, png::BitDepth::Eight)
+    );
+    let drawn = pixels[..frame.buffer_size()]
+        .chunks(3)
+        .filter(|p| p != &[255, 255, 255])
+        .count();
+    assert!(drawn > 10_000, "only {drawn} pixels are not white");
     if std::env::var_os("WAGON_KEEP_PLOT").is_none() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
