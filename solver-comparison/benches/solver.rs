@@ -6,14 +6,12 @@
 //! target; those matched runs are printed side by side (error, steps, rhs
 //! and Jacobian evaluations, median wall time and ratios) and then timed by divan.
 //! Both solvers call the same `System::rhs` and `System::jacobian`
-//! (diffsol through `common/diffsol_bdf.rs`, with dense nalgebra matrices
+//! (diffsol through this package's library, `src/lib.rs`, with dense nalgebra matrices
 //! and its LU).
 //!
-//! Run: `cargo bench -p runtime --bench solver`
+//! Run: `cargo bench -p solver-comparison --bench solver`
 
-#[path = "common/diffsol_bdf.rs"]
-mod diffsol_bdf;
-#[path = "../tests/solver_systems/mod.rs"]
+#[path = "../../runtime/tests/solver_systems/mod.rs"]
 mod solver_systems;
 
 use std::sync::OnceLock;

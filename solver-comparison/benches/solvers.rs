@@ -22,10 +22,7 @@
 //! also settles the friction deformations in its Newton iterations (its
 //! default).
 //!
-//! Run: `cargo bench -p models --bench solvers`
-
-#[path = "../../runtime/benches/common/diffsol_bdf.rs"]
-mod diffsol_bdf;
+//! Run: `cargo bench -p solver-comparison --bench solvers`
 
 use std::ops::Range;
 use std::sync::OnceLock;

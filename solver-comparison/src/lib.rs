@@ -1,6 +1,8 @@
 //! diffsol's BDF (variable-order NDF, orders 1 to 5) run on a
 //! `runtime::System`, for the benchmarks that set it against Park's method.
-//! Shared by `runtime/benches/solver.rs` and `models/benches/rig_solvers.rs`.
+//! Shared by the benches `solver` (smooth test problems) and `solvers` (the
+//! rig and the wagon); a package of its own so that `cargo test` does not
+//! build diffsol and nalgebra.
 //!
 //! diffsol calls the same `System::rhs`; it gets the Jacobian as a
 //! Jacobian-vector product over the system's pattern, finds the pattern by
@@ -19,7 +21,6 @@ use diffsol::{
 use runtime::System;
 
 /// What a run did.
-#[allow(dead_code)] // each bench reads what it compares
 pub struct DiffsolRun {
     /// State at the end time.
     pub y: Vec<f64>,
@@ -32,7 +33,6 @@ pub struct DiffsolRun {
 
 /// diffsol's matrices and linear solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[allow(dead_code)] // each bench uses the one that suits its systems
 pub enum LinearAlgebra {
     /// nalgebra matrices and LU.
     Dense,
