@@ -1,8 +1,7 @@
 //! Every command refuses each kind of bad value the same way: exit code 2,
 //! a message that names the flag, no panic, and no results folder made.
 
-mod common;
-use common::{assert_refused, wagon};
+use crate::common::{assert_refused, wagon};
 
 use std::path::PathBuf;
 

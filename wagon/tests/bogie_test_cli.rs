@@ -1,8 +1,7 @@
 //! `wagon bogie-test` run as a program: its results folder, and clear
 //! refusals of bad input.
 
-mod common;
-use common::{assert_ok, assert_refused, read_json, wagon};
+use crate::common::{assert_ok, assert_refused, read_json, wagon};
 
 use std::fs;
 

@@ -2,8 +2,7 @@
 //! table holds each model's figures and their differences from the first,
 //! the overlays are written, and bad input is refused with a message.
 
-mod common;
-use common::{assert_ok, stderr, wagon};
+use crate::common::{assert_ok, stderr, wagon};
 
 use std::fs;
 

@@ -3,8 +3,7 @@
 //! on a curve given by its radius and on the last curve of a track file;
 //! several models run side by side.
 
-mod common;
-use common::{assert_ok, read_json, wagon};
+use crate::common::{assert_ok, read_json, wagon};
 
 #[test]
 fn in_a_canted_curve_the_rails_carry_the_unbalanced_acceleration_of_the_vehicle() {

@@ -2,8 +2,7 @@
 //! what the code computes now (`wagon figures --check --quick`), and a
 //! document whose figure is off is caught, naming it.
 
-mod common;
-use common::{stderr, wagon};
+use crate::common::{stderr, wagon};
 use std::fs;
 use std::path::{Path, PathBuf};
 

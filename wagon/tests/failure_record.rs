@@ -10,8 +10,7 @@
 //! (0.1 s into the case) for speeds above 22.5 m/s, so the rhs has no real
 //! value past it.
 
-mod common;
-use common::{read_json, stderr, wagon};
+use crate::common::{read_json, stderr, wagon};
 use std::fs;
 use std::path::{Path, PathBuf};
 

@@ -2,8 +2,7 @@
 //! program on short cases: the results folders, a sweep's resumption,
 //! shards and their merge, and clear refusals of bad input.
 
-mod common;
-use common::{assert_ok, assert_refused, read_json, stderr, wagon};
+use crate::common::{assert_ok, assert_refused, read_json, stderr, wagon};
 
 use std::fs;
 use std::path::{Path, PathBuf};

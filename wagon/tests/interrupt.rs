@@ -5,8 +5,7 @@
 //! `bogie-test`, `stability`, `compare` and `curving` keep what they
 //! finished.
 
-mod common;
-use common::{read_json, stderr, sweep_case_files};
+use crate::common::{read_json, stderr, sweep_case_files};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};

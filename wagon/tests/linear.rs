@@ -3,9 +3,8 @@
 //! its spring sets (reference-wagon.md section 4's resonance formula), a damped wagon at
 //! rest, and the commands' files.
 
-mod common;
 
-use common::{assert_ok, assert_refused, read_json, stderr, wagon};
+use crate::common::{assert_ok, assert_refused, read_json, stderr, wagon};
 use models::wagon::{mass, BOGIE_VERTICAL_STIFFNESS};
 use runtime::laws::FrictionLinearisation;
 use runtime::linear::{kinetic_weights, Modes};

@@ -5,9 +5,8 @@
 //! column, the line, a caret) with exit 2, and a sweep of the file runs in
 //! shards that merge into the whole sweep.
 
-mod common;
 
-use common::{assert_ok, assert_refused, read_json, wagon};
+use crate::common::{assert_ok, assert_refused, read_json, wagon};
 use runtime::solver::{Park, Recorder};
 use runtime::System;
 use studies::vehicle::{vehicle, vehicle_on, Backend, HuntingVehicle};
@@ -147,7 +146,7 @@ fn a_mistake_in_a_model_file_is_shown_where_it_is() {
         out.to_str().unwrap(),
     ]);
     assert_refused(&run, "expected a stiffness");
-    let e = common::stderr(&run);
+    let e = crate::common::stderr(&run);
     assert!(e.contains(&format!("bad.model:{line}:")), "{e}");
     assert!(e.contains("kc: 1.5 mm") && e.contains('^'), "{e}");
     assert!(!out.exists(), "nothing is written");

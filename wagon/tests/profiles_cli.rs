@@ -3,8 +3,7 @@
 //! table ends where contact does (with a note in summary.json), and a
 //! wheel whose Delta r is flat near the centre has a conicity of 0 there.
 
-mod common;
-use common::{assert_ok, read_json, stderr, wagon};
+use crate::common::{assert_ok, read_json, stderr, wagon};
 use std::fs;
 use std::path::{Path, PathBuf};
 

@@ -1,8 +1,7 @@
 //! `wagon rig` run as a program: units on the command line, the results
 //! folder (CSV, JSON, PNG) and clear refusals of bad input.
 
-mod common;
-use common::{assert_ok, read_json, wagon};
+use crate::common::{assert_ok, read_json, wagon};
 
 #[test]
 fn rig_writes_timeseries_summary_and_plots() {

@@ -4,8 +4,7 @@
 //! show) and the same table as an uninterrupted sweep; the same for two
 //! shards killed and resumed, then merged.
 
-mod common;
-use common::{assert_ok, sweep_case_files, wagon};
+use crate::common::{assert_ok, sweep_case_files, wagon};
 
 use std::collections::BTreeMap;
 use std::fs;

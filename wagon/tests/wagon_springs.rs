@@ -1,7 +1,6 @@
 //! `wagon springs` run as a program: Table 2.2 of the source within 3%.
 
-mod common;
-use common::{assert_ok, wagon};
+use crate::common::{assert_ok, wagon};
 
 /// Table 2.2 (reference-wagon.md section 2) in SI units: kz, kx = ky, ktheta / kbeta, kpsi.
 const WEDGE_SPRING: [(&str, f64); 6] = [

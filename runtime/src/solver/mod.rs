@@ -18,8 +18,8 @@
 //!   names the time, step and worst states.
 //!
 //! Being second order, Park's method needs many more steps than a
-//! variable-order BDF code at tight accuracy: `cargo bench -p runtime
-//! --bench solver` compares it with diffsol's BDF at matched errors.
+//! variable-order BDF code at tight accuracy: `cargo bench -p
+//! solver-comparison --bench solver` compares it with diffsol's BDF at matched errors.
 //!
 //! ```no_run
 //! # use runtime::System;

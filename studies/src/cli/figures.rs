@@ -331,7 +331,7 @@ const BLOCKS: &[Block] = &[
 ];
 
 /// The headers of the tables the benchmarks print in the documents' form
-/// (`runtime/benches/solver.rs`, `models/benches/solvers.rs`,
+/// (`solver-comparison/benches/solver.rs` and `solvers.rs`,
 /// `codegen/benches/scaling.rs`, `models/benches/rig.rs`,
 /// `wagon/benches/settings.rs`).
 const SOLVER_RATIOS: &[&str] = &[
