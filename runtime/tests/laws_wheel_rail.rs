@@ -5,7 +5,7 @@
 use model_core::laws::WHEEL_RAIL_FIELDS;
 use runtime::laws::{evaluate, LawKind};
 
-mod wheel_rail_law;
+use crate::wheel_rail_law;
 use wheel_rail_law::call;
 
 const SPEED: f64 = 20.0;

@@ -1,6 +1,6 @@
 //! Clean failures, bad input, the recorder and the step observer.
 
-mod solver_systems;
+use crate::solver_systems;
 
 use runtime::solver::{Park, ParkOptions, Recorder, SolveError, StopReason};
 use runtime::{SparsityPattern, System};

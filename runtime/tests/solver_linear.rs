@@ -1,6 +1,6 @@
 //! Park's method on linear systems with exact solutions.
 
-mod solver_systems;
+use crate::solver_systems;
 
 use runtime::solver::{Park, ParkOptions, Recorder};
 use solver_systems::{t_inverse, Linear};

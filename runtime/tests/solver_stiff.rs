@@ -2,7 +2,7 @@
 //! published references of the Test Set for IVP Solvers (F. Mazzia and
 //! C. Magherini, release 2.4, University of Bari, 2008).
 
-mod solver_systems;
+use crate::solver_systems;
 
 use runtime::solver::{Park, ParkOptions, Recorder};
 use solver_systems::{MassChain, Robertson, VanDerPol};

@@ -10,7 +10,7 @@ use runtime::wheel_rail::{
     ContactOutput, ContactParameters, TrackInput, WheelRailElement, WheelsetState,
 };
 
-mod cone;
+use crate::cone;
 use cone::{cone, cone_layout, knife_edge};
 
 #[test]

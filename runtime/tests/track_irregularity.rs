@@ -7,7 +7,7 @@ use runtime::laws::{evaluate, lateral_irregularity};
 use runtime::track::irregularity::{register, Sample, CSV_HEADER};
 use runtime::track::{Irregularity, Spectrum};
 
-mod wheel_rail_law;
+use crate::wheel_rail_law;
 use wheel_rail_law::call;
 
 #[test]

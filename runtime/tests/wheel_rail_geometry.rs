@@ -11,7 +11,7 @@ use runtime::wheel_rail::{
 };
 use std::path::Path;
 
-mod cone;
+use crate::cone;
 use cone::{cone, cone_layout, knife_edge};
 
 /// Cone wheels on knife edges, no roll: Delta r = 2 lambda y exactly (the
