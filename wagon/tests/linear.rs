@@ -3,7 +3,6 @@
 //! its spring sets (reference-wagon.md section 4's resonance formula), a damped wagon at
 //! rest, and the commands' files.
 
-
 use crate::common::{assert_ok, assert_refused, read_json, stderr, wagon};
 use models::wagon::{mass, BOGIE_VERTICAL_STIFFNESS};
 use runtime::laws::FrictionLinearisation;

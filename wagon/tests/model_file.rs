@@ -5,7 +5,6 @@
 //! column, the line, a caret) with exit 2, and a sweep of the file runs in
 //! shards that merge into the whole sweep.
 
-
 use crate::common::{assert_ok, assert_refused, read_json, wagon};
 use runtime::solver::{Park, Recorder};
 use runtime::System;
