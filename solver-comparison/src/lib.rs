@@ -2,7 +2,7 @@
 //! `runtime::System`, for the benchmarks that set it against Park's method.
 //! Shared by the benches `solver` (smooth test problems) and `solvers` (the
 //! rig and the wagon); a package of its own so that `cargo test` does not
-//! build diffsol and nalgebra.
+//! build diffsol.
 //!
 //! diffsol calls the same `System::rhs`; it gets the Jacobian as a
 //! Jacobian-vector product over the system's pattern, finds the pattern by
