@@ -138,10 +138,18 @@ pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
         .map_err(|e| CliError::Failed(format!("{}: {e}", edited.display())))?;
     let rebuild = cargo(&new_dir, &program)?;
 
-    let tests = cargo(&new_dir, &["test", "--workspace", "--release", "--no-run"])?;
-    let main_after_tests = cargo(&new_dir, &program)?;
+    // README's test command and then its main command, from a cold
+    // `target/` as a newcomer runs them: the main command may build only
+    // the binary (one feature set for every crate).
+    let tests_dir = out.join("tests-first");
+    clone_at(root, &new, &tests_dir)?;
+    let tests = cargo(
+        &tests_dir,
+        &["test", "--workspace", "--release", "--no-run"],
+    )?;
+    let main_after_tests = cargo(&tests_dir, &program)?;
     let one_test = cargo(
-        &new_dir,
+        &tests_dir,
         &[
             "test",
             "--release",
@@ -171,7 +179,7 @@ pub fn measure(root: &Path, out: &Path, old: &str) -> Result<Value, CliError> {
         "first_build_old": figures(&old_first),
         "first_build_new": figures(&new_first),
         "rebuild_after_edit": figures(&rebuild),
-        "test_build_after_edit": figures(&tests),
+        "first_test_build": figures(&tests),
         "main_after_tests": figures(&main_after_tests),
         "one_test_package": figures(&one_test),
         "ci_old": figures(&ci_old),

@@ -1139,6 +1139,14 @@ fn build_cost_rows(runs: &Runs) -> Result<Vec<Row>, String> {
             "0.1".into(),
         ]),
         timing_row(vec![
+            "first build of README's test command".into(),
+            "`cargo test --workspace --release --no-run`".into(),
+            dash(),
+            format!("{:.0} s", n("first_test_build.seconds")?),
+            dash(),
+            dash(),
+        ]),
+        timing_row(vec![
             "README's main command after its test command".into(),
             format!("{program} after `cargo test --workspace --release --no-run`"),
             dash(),
