@@ -6,10 +6,15 @@ use models::wagon::{axle_load, mass, GRAVITY};
 use studies::bogie_test::{run_bogie_test, BogieTest, BogieTestResult, StandSettings};
 use studies::vehicle::vehicle;
 
-/// A short cycle (the hand calculations hold at any slow rate).
-fn settings() -> StandSettings {
+/// A short cycle (the hand calculations hold at any slow rate): 4 s for
+/// rotation, whose sliding moment is within 2 % there (at 2 s it is 14 %
+/// low), 2 s for warp, whose figures are within 5 % at either.
+fn settings(test: BogieTest) -> StandSettings {
     StandSettings {
-        period_s: 4.0,
+        period_s: match test {
+            BogieTest::Rotation => 4.0,
+            BogieTest::Warp => 2.0,
+        },
         ..StandSettings::default()
     }
 }
@@ -19,7 +24,7 @@ fn run(test: BogieTest, set: &[(&str, f64)]) -> BogieTestResult {
     for (name, value) in set {
         wagon.set_parameter(name, *value).unwrap();
     }
-    run_bogie_test(wagon.as_mut(), test, &settings(), |_| true).unwrap()
+    run_bogie_test(wagon.as_mut(), test, &settings(test), |_| true).unwrap()
 }
 
 /// Centre plate: four face points at radius r = 0.14 m share half the car
