@@ -8,7 +8,8 @@ use studies::vehicle::vehicle;
 
 /// A short cycle (the hand calculations hold at any slow rate): 4 s for
 /// rotation, whose sliding moment is within 2 % there (at 2 s it is 14 %
-/// low), 2 s for warp, whose figures are within 5 % at either.
+/// low), 2 s for warp, whose crown couple and brace lever come within 1 %
+/// there.
 fn settings(test: BogieTest) -> StandSettings {
     StandSettings {
         period_s: match test {
